@@ -11,18 +11,23 @@
 //! Progress goes to stderr, one JSON summary line to stdout, files into the output folder
 //! (under `target/` by default): snapshots coloured by the local pressure `P_i` with force
 //! chains (Figs. 4, 9), heat maps of the lab-frame fields (Figs. 7, 12, 13), chain statistics
-//! (Figs. 10, 11), a drawn-power plot, CSV time series (drum torque and drawn power, grains,
-//! fractures, kinetic energy), the fracture events and a VTK series. Exit code 2 on bad
+//! (Figs. 10, 11), the fragment size distribution over time (Fig. 5), a drawn-power plot,
+//! CSV time series (drum torque and drawn power, grains, fractures, kinetic energy), the
+//! fracture events and a VTK series. Exit code 2 on bad
 //! options, 1 when the run fails. See `docs/ball-mill.md`.
 
-use grist::analysis::{ForceChains, Grid, Observables, ObservablesConfig, Pressures};
+use grist::analysis::{
+    Bins, ChainParams, ForceChains, FragmentDistribution, Grid, Observables, ObservablesConfig,
+    Pressures, SizeMeasure,
+};
 use grist::assemblies::ball_mill::options::{self, Command, IntegratorChoice, RunOptions};
 use grist::assemblies::ball_mill::{BallMill, Mill};
-use grist::breakage::WeibullBreakage;
+use grist::breakage::{WeibullBreakage, DEFAULT_SIEVE_RADIUS_CGS};
 use grist::io::picture::{ColorScale, LinePlot, Series, Snapshot};
-use grist::io::report::{write_observables, ReportOptions};
+use grist::io::report::{write_fragments, write_observables, ReportOptions};
 use grist::io::vtk::VtkSeries;
 use grist::prelude::*;
+use grist::ParticleId;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
@@ -83,6 +88,11 @@ trait BreakageReport: Breakage<D2> {
     /// Fracture events from index `from` on: (time, position, parent radius, peak force,
     /// fragment radii).
     fn fracture_rows(&self, from: usize) -> Vec<[f64; 7]>;
+    /// Ids of every fragment ever inserted, sorted (a live particle with one of these ids
+    /// is a fragment; fragments that broke again are gone from the scene).
+    fn fragment_ids(&self) -> Vec<ParticleId>;
+    /// Sieve radius (length), below which fragments are booked as dust.
+    fn sieve_radius(&self) -> f64;
 }
 
 impl BreakageReport for NoBreakage {
@@ -94,6 +104,12 @@ impl BreakageReport for NoBreakage {
     }
     fn fracture_rows(&self, _from: usize) -> Vec<[f64; 7]> {
         Vec::new()
+    }
+    fn fragment_ids(&self) -> Vec<ParticleId> {
+        Vec::new()
+    }
+    fn sieve_radius(&self) -> f64 {
+        DEFAULT_SIEVE_RADIUS_CGS
     }
 }
 
@@ -120,6 +136,18 @@ impl BreakageReport for WeibullBreakage<D2> {
                 ]
             })
             .collect()
+    }
+    fn fragment_ids(&self) -> Vec<ParticleId> {
+        let mut ids: Vec<ParticleId> = self
+            .log()
+            .fractures()
+            .flat_map(|f| f.fragments.iter().filter_map(|x| x.id))
+            .collect();
+        ids.sort_unstable();
+        ids
+    }
+    fn sieve_radius(&self) -> f64 {
+        WeibullBreakage::sieve_radius(self)
     }
 }
 
@@ -218,8 +246,19 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
         (frames_total / opts.snapshots as u64).max(1)
     };
     let sample_every = (measure_steps / 2000).max(1);
-    let config = ObservablesConfig::default().with_grid(Grid::around([0.0, 0.0], m, 40)?);
+    let config = ObservablesConfig::default()
+        .with_chains(ChainParams::default().with_topology(opts.chains))
+        .with_grid(Grid::around([0.0, 0.0], m, 40)?);
     let mut obs = Observables::<D2>::new(config)?;
+    // Fig. 5: mass fraction per logarithmic mass bin from the sieve mass to the raw-grain
+    // mass (upper edge nudged up by 1e-9 so that raw grains fall in the last bin).
+    let m_sieve = mill.sim.mass_of(mill.sim.breakage().sieve_radius(), 0);
+    let m_raw = mill.sim.mass_of(desc.grain_radius.max(), 0);
+    let mut sizes = FragmentDistribution::new(
+        Bins::log(m_sieve, m_raw * (1.0 + 1e-9), 12)?,
+        SizeMeasure::Mass,
+    );
+    sizes.sample(&mill.sim.frame());
     let mut vtk = VtkSeries::new(out.join("vtk"), "mill", 0.0)?.with_contacts(false);
     let mut series =
         String::from("time,drum_angle,grains,kinetic_energy,torque,power,fractures,booked_mass\n");
@@ -247,6 +286,7 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
         if k % frame_every == 0 {
             let frame = mill.sim.frame();
             obs.sample(&frame);
+            sizes.sample(&frame);
             if obs.frames() % snapshot_every == 0 && snapshot < opts.snapshots {
                 snapshot += 1;
                 let (p, chains) = (obs.pressures(), obs.chains());
@@ -299,6 +339,11 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
         outputs.push(path.display().to_string());
     }
     outputs.extend(write_power_plot(out, &meter)?);
+    for path in write_fragments(out, &sizes, &report_opts)? {
+        outputs.push(path.display().to_string());
+    }
+    let frag = fragment_summary(&mill.sim.frame(), &mill.sim.breakage().fragment_ids());
+    let chain = chain_summary(&obs);
 
     let fractures = mill.sim.breakage().fractures() - fractures0;
     let mass_now = mill.sim.particles().free_mass() + mill.sim.breakage().booked_mass();
@@ -313,7 +358,7 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
          \"fractures\":{},\"fracture_rate\":{:.4},\"mass_error\":{:e},\"wall_seconds\":{:.2},\
          \"particle_steps_per_s\":{:.4e},\"power\":{:.6e},\"torque\":{:.6e},\
          \"power_unit\":\"erg/s\",\"frames\":{},\"chain_member_fraction\":{:.4},\
-         \"outputs\":[{}]}}",
+         {chain},{frag},\"outputs\":[{}]}}",
         opts.preset.name(),
         mill.grain_count(),
         mill.layout.grains.len(),
@@ -403,4 +448,60 @@ fn write_power_plot(out: &Path, meter: &grist::boundary::PowerMeter<D2>) -> Res<
         written.push(path.display().to_string());
     }
     Ok(written)
+}
+
+/// JSON fields on the fragments at the end of the run: `fragments` (live particles that
+/// came out of a fracture), their share of the free mass and their median radius (cm).
+fn fragment_summary(frame: &grist::Frame<D2>, fragment_ids: &[ParticleId]) -> String {
+    let (mut free_mass, mut frag_mass) = (0.0, 0.0);
+    let mut radii = Vec::new();
+    for i in 0..frame.positions.len() {
+        if frame.flags[i].is_driven() {
+            continue;
+        }
+        free_mass += frame.masses[i];
+        if fragment_ids.binary_search(&frame.ids[i]).is_ok() {
+            frag_mass += frame.masses[i];
+            radii.push(frame.radii[i]);
+        }
+    }
+    radii.sort_by(f64::total_cmp);
+    let median = match radii.len() {
+        0 => "null".to_string(),
+        n if n % 2 == 1 => format!("{:.5}", radii[n / 2]),
+        n => format!("{:.5}", 0.5 * (radii[n / 2 - 1] + radii[n / 2])),
+    };
+    format!(
+        "\"fragments\":{},\"fragment_mass_fraction\":{:.4},\"fragment_median_radius\":{median}",
+        radii.len(),
+        frag_mass / free_mass.max(f64::MIN_POSITIVE)
+    )
+}
+
+/// JSON fields on the force chains over all frames: topology, Eq. 33's fitted `a`, chains
+/// per frame, mean and largest length, and the Fig. 11 profile (chains of length 8: their
+/// number and the mean maximal force at the bottom over that at the top).
+fn chain_summary(obs: &Observables<D2>) -> String {
+    let rows = obs.statistics().rows();
+    let chains: u64 = rows.iter().map(|r| r.1).sum();
+    let grains: u64 = rows.iter().map(|r| r.0 as u64 * r.1).sum();
+    let frames = obs.frames().max(1) as f64;
+    let fit = obs.fit().map_or("null".to_string(), |f| format!("{:.4e}", f.a));
+    let profile = obs.profile();
+    let ratio = profile
+        .normalised_to_top()
+        .and_then(|v| v.last().copied())
+        .filter(|x| x.is_finite())
+        .map_or("null".to_string(), |x| format!("{x:.4}"));
+    format!(
+        "\"chain_topology\":\"{}\",\"fitted_a\":{fit},\"chains_per_frame\":{:.2},\
+         \"mean_chain_length\":{:.3},\"max_chain_length\":{},\"profile_length\":{},\
+         \"profile_chains\":{},\"profile_bottom_over_top\":{ratio}",
+        obs.config().chains.topology.name(),
+        chains as f64 / frames,
+        grains as f64 / (chains.max(1)) as f64,
+        obs.statistics().max_length(),
+        profile.length(),
+        profile.chains()
+    )
 }

@@ -10,11 +10,12 @@
 //!
 //! ```text
 //! cargo run --release --example force_chains -- [--grains 600] [--duration 0.4]
-//!     [--threshold 1000] [--angle 150] [--scale 5000] [--seed 1] [--out DIR]
+//!     [--threshold 1000] [--angle 150] [--chains linear|network] [--scale 5000] [--seed 1]
+//!     [--out DIR]
 //! ```
 
 use glam::DVec2;
-use grist::analysis::{ChainParams, Grid, Observables, ObservablesConfig};
+use grist::analysis::{ChainParams, ChainTopology, Grid, Observables, ObservablesConfig};
 use grist::io::csv::CsvWriter;
 use grist::io::picture::{ColorScale, Snapshot};
 use grist::io::report::{write_observables, ReportOptions};
@@ -31,19 +32,23 @@ Options:
   --duration T      simulated time in s (default 0.4; sampling starts at T/2)
   --threshold P     chain pressure threshold in g cm s^-2 (default 1000, the paper's)
   --angle DEG       minimal angle i-j-k in degrees (default 150, the paper's)
+  --chains T        how triples are joined: linear (non-branching chains, the paper's
+                    reading; default) or network (connected sets of triples)
   --scale P         upper end of the snapshot's colour scale in g cm s^-2 (default 5000)
   --seed S          random seed of radii and places (default 1)
   --out DIR         output folder (default target/force_chains)
   --help            this text
 
-stderr: progress. stdout: one JSON line with grains, driven, frames, chains, members,
-max_chain_length, fitted_a, sim_time, steps, wall_seconds, outputs.";
+stderr: progress. stdout: one JSON line with grains, driven, frames, chain_topology,
+chains, members, max_chain_length, mean_chain_length, fitted_a, profile_chains,
+profile_bottom_over_top, sim_time, steps, wall_seconds, outputs.";
 
 struct Opts {
     grains: usize,
     duration: f64,
     threshold: f64,
     angle: f64,
+    topology: ChainTopology,
     scale: f64,
     seed: u64,
     out: PathBuf,
@@ -55,6 +60,7 @@ fn parse() -> Result<Option<Opts>, String> {
         duration: 0.4,
         threshold: 1000.0,
         angle: 150.0,
+        topology: ChainTopology::Linear,
         scale: 5000.0,
         seed: 1,
         out: PathBuf::from("target/force_chains"),
@@ -64,11 +70,12 @@ fn parse() -> Result<Option<Opts>, String> {
         if a == "--help" || a == "-h" {
             return Ok(None);
         }
-        const KNOWN: [&str; 7] = [
+        const KNOWN: [&str; 8] = [
             "--grains",
             "--duration",
             "--threshold",
             "--angle",
+            "--chains",
             "--scale",
             "--seed",
             "--out",
@@ -96,6 +103,10 @@ fn parse() -> Result<Option<Opts>, String> {
             "--duration" => o.duration = num(&v)?,
             "--threshold" => o.threshold = num(&v)?,
             "--angle" => o.angle = num(&v)?,
+            "--chains" => {
+                o.topology = ChainTopology::from_name(&v)
+                    .ok_or_else(|| format!("--chains: {v:?} is not linear or network"))?;
+            }
             "--scale" => o.scale = num(&v)?,
             "--seed" => {
                 o.seed = v
@@ -144,7 +155,8 @@ fn main() {
 fn run(o: &Opts) -> Result<String, Box<dyn std::error::Error>> {
     let params = ChainParams::default()
         .with_threshold(o.threshold)
-        .with_min_angle_deg(o.angle);
+        .with_min_angle_deg(o.angle)
+        .with_topology(o.topology);
     let mut rng = rand_pcg::Pcg64::seed_from_u64(o.seed);
     // Box of width 6 cm; a floor of driven disks of radius 0.1 cm at y = 0.1.
     let (half, r_max) = (3.0, 0.11);
@@ -265,18 +277,30 @@ fn run(o: &Opts) -> Result<String, Box<dyn std::error::Error>> {
     let fit = obs
         .fit()
         .map_or("null".to_string(), |f| format!("{:e}", f.a));
+    let rows = obs.statistics().rows();
+    let counted: u64 = rows.iter().map(|r| r.1).sum();
+    let mean_len =
+        rows.iter().map(|r| r.0 as f64 * r.1 as f64).sum::<f64>() / counted.max(1) as f64;
+    let ratio = obs
+        .profile()
+        .normalised_to_top()
+        .and_then(|v| v.last().copied())
+        .filter(|x| x.is_finite())
+        .map_or("null".to_string(), |x| format!("{x:.4}"));
     let list = outputs
         .iter()
         .map(|p| format!("\"{}\"", p.display().to_string().replace('\\', "/")))
         .collect::<Vec<_>>()
         .join(",");
     Ok(format!(
-        "{{\"example\":\"force_chains\",\"grains\":{},\"driven\":{floor},\"frames\":{},\"chains\":{},\"members\":{},\"max_chain_length\":{},\"fitted_a\":{fit},\"sim_time\":{:.6},\"steps\":{},\"wall_seconds\":{secs:.2},\"outputs\":[{list}]}}",
+        "{{\"example\":\"force_chains\",\"grains\":{},\"driven\":{floor},\"frames\":{},\"chain_topology\":\"{}\",\"chains\":{},\"members\":{},\"max_chain_length\":{},\"mean_chain_length\":{mean_len:.3},\"fitted_a\":{fit},\"profile_chains\":{},\"profile_bottom_over_top\":{ratio},\"sim_time\":{:.6},\"steps\":{},\"wall_seconds\":{secs:.2},\"outputs\":[{list}]}}",
         o.grains,
         obs.frames(),
+        o.topology.name(),
         chains.len(),
         chains.member_count(),
         obs.statistics().max_length(),
+        obs.profile().chains(),
         sim.time(),
         sim.steps()
     ))

@@ -1,6 +1,7 @@
 //! The `ball_mill` example's option parsing, including bad options.
 
 use grist::assemblies::ball_mill::options::{parse, Command, IntegratorChoice, OptionsError};
+use grist::analysis::ChainTopology;
 use grist::assemblies::ball_mill::Preset;
 use std::path::PathBuf;
 
@@ -18,6 +19,7 @@ fn defaults_are_the_section4_mill_with_breakage() {
     assert_eq!(o.speed, 0.64);
     assert!(o.breakage);
     assert_eq!(o.integrator, IntegratorChoice::Gear6);
+    assert_eq!(o.chains, ChainTopology::Linear);
     assert_eq!(o.seed, 1);
     assert!(o.duration > 0.0 && o.relax > 0.0);
     assert_eq!(
@@ -49,6 +51,8 @@ fn every_option_is_read() {
         "0",
         "--strength",
         "2e4",
+        "--chains",
+        "network",
     ]);
     assert_eq!(o.preset, Preset::Section5);
     assert_eq!(o.speed, 1.21);
@@ -59,6 +63,8 @@ fn every_option_is_read() {
     assert_eq!(o.integrator, IntegratorChoice::Verlet);
     assert_eq!(o.snapshots, 0);
     assert_eq!(o.strength, 2e4);
+    assert_eq!(o.chains, ChainTopology::Network);
+    assert_eq!(run(&["--chains=linear"]).chains, ChainTopology::Linear);
     // Section 5 has no breakage unless asked for.
     assert!(!o.breakage);
     assert!(run(&["--preset", "5", "--breakage", "on"]).breakage);
@@ -92,6 +98,7 @@ fn bad_options_name_what_is_wrong() {
         (&["--integrator", "rk4"], "rk4"),
         (&["--snapshots", "many"], "--snapshots"),
         (&["--strength", "0"], "--strength"),
+        (&["--chains", "tree"], "tree"),
         (&["--out="], "--out"),
         (&["positional"], "positional"),
     ];

@@ -7,16 +7,85 @@
 //! 3. the angle `i`-`j`-`k` at `j` between the lines to the two centres exceeds
 //!    `min_angle` (150 degrees in the paper): the centres almost fall on a line.
 //!
-//! Chains are the connected sets of such triples (two triples sharing a grain are one
-//! chain); the length `L` of a chain is its number of grains, so the shortest chain has 3.
-//! The result is deterministic: chains are numbered in the order of their lowest particle
-//! index, members are listed in increasing index.
+//! The paper does not say how qualifying triples are joined into chains ("These three
+//! conditions are evaluated by a computer algorithm"). Two readings are offered, chosen by
+//! [`ChainTopology`]:
+//!
+//! - [`ChainTopology::Linear`] (default): a chain is a sequence of grains in which every
+//!   interior grain is the middle of a qualifying triple with its two chain neighbours. At
+//!   each grain, every contact continues at most one other contact: the qualifying pairs of
+//!   a grain's contacts are taken straightest first (largest angle; ties by the lower
+//!   neighbour indices) as long as neither contact is taken yet, so a Y-junction continues
+//!   along its straighter branch and the other branch becomes a chain of its own that ends
+//!   at the junction grain. Chains do not branch; they may cross (a grain in the middle of
+//!   two straight lines, as in a cross or a dense triangular packing, is a member of both).
+//! - [`ChainTopology::Network`]: chains are the connected sets of qualifying triples (two
+//!   triples sharing a grain are one chain, union-find). In a dense, strongly loaded bed
+//!   these sets percolate into networks of hundreds of grains.
+//!
+//! The paper's chains are linear: "grains experiencing peak stress often form linear
+//! structures"; Fig. 11 averages "the maximal force acting on a grain as a function of its
+//! position within the force chain ... The top particle of a chain, corresponding to the
+//! maximal y-coordinate, was defined as position 1", and "a force chain is similar to a
+//! beam in a framework"; a position along a chain needs a sequence. A grain may belong to
+//! several of them: "Particles which are members of one or more force chains experience a
+//! significantly larger average force" (section 6), which connected sets cannot express
+//! (there every grain is in at most one). Which branch a Y continues along is not in the
+//! paper; straightest first is this crate's choice.
+//!
+//! The length `L` of a chain is its number of grains (the paper: "purely the number of
+//! particles belonging to the chain"), so the shortest chain has 3. A linear chain that
+//! closes on itself (possible from 13 grains on, since each grain turns it by less than
+//! `180 - min_angle` degrees) is a closed chain of as many grains as it has contacts.
+//!
+//! The result is deterministic and does not depend on the order or orientation of the
+//! contact list. Chains are numbered in the order of their lowest member (linear chains
+//! that share their lowest member: by their lowest contact `[i, j]`, `i < j`). Members of
+//! a network are listed in increasing index; members of a linear chain in their order along
+//! the chain, starting from the end with the lower index (a closed chain from its lowest
+//! member towards the lower of that member's two chain neighbours).
 
 use crate::dim::{Dim, VectorOps};
 use crate::error::ConfigError;
 use crate::frame::{Frame, Partner};
 
 use super::pressure::Pressures;
+
+/// How qualifying triples are joined into chains. See the [module docs](self).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum ChainTopology {
+    /// Non-branching sequences of grains, straightest continuation first; a grain may be a
+    /// member of several chains that cross at it. The paper's reading (default): "grains
+    /// experiencing peak stress often form linear structures", positions along a chain with
+    /// "the top particle of a chain ... defined as position 1" (Fig. 11), "members of one or
+    /// more force chains" (section 6).
+    #[default]
+    Linear,
+    /// Connected sets of qualifying triples (union-find): every two triples sharing a grain
+    /// are one chain, so chains branch and, in dense beds, percolate.
+    Network,
+}
+
+impl ChainTopology {
+    /// Name as used on command lines and in outputs: `linear` or `network`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Linear => "linear",
+            Self::Network => "network",
+        }
+    }
+
+    /// Parses [`Self::name`] (`linear` or `network`); `None` for anything else.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "linear" => Some(Self::Linear),
+            "network" => Some(Self::Network),
+            _ => None,
+        }
+    }
+}
 
 /// Parameters of the chain criterion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,6 +98,8 @@ pub struct ChainParams {
     /// Whether driven particles (rim, lifters) may be chain members. Default `false`:
     /// chains are made of grains; a chain ending on the wall stops at the last grain.
     pub include_driven: bool,
+    /// How triples are joined into chains. Default [`ChainTopology::Linear`].
+    pub topology: ChainTopology,
 }
 
 impl Default for ChainParams {
@@ -37,6 +108,7 @@ impl Default for ChainParams {
             threshold: 1000.0,
             min_angle_deg: 150.0,
             include_driven: false,
+            topology: ChainTopology::Linear,
         }
     }
 }
@@ -52,6 +124,12 @@ impl ChainParams {
     #[must_use]
     pub fn with_min_angle_deg(mut self, deg: f64) -> Self {
         self.min_angle_deg = deg;
+        self
+    }
+    /// Sets how triples are joined into chains.
+    #[must_use]
+    pub fn with_topology(mut self, topology: ChainTopology) -> Self {
+        self.topology = topology;
         self
     }
     /// Checks the parameters.
@@ -81,15 +159,19 @@ impl ChainParams {
 /// The force chains of one frame. See the [module docs](self).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ForceChains {
-    /// Chain index of each particle, `None` outside every chain.
+    /// Chain index of each particle, `None` outside every chain. A grain where linear
+    /// chains cross gets the lowest of their indices.
     pub chain_of: Vec<Option<u32>>,
-    /// Members of all chains, chain after chain (each chain's members in increasing index).
+    /// Members of all chains, chain after chain.
     members: Vec<usize>,
     /// `offsets[c]..offsets[c + 1]` is chain `c`'s slice of `members`.
     offsets: Vec<usize>,
-    /// Contacts `[i, j]` (`i < j`) that belong to some qualifying triple: what a picture
-    /// draws as the chain's segments. Sorted, without duplicates.
+    /// `closed[c]`: chain `c` is a closed linear chain (a ring).
+    closed: Vec<bool>,
+    /// Contacts `[i, j]` (`i < j`) that join two consecutive members of a chain: what a
+    /// picture draws as the chain's segments. Sorted, without duplicates.
     pub segments: Vec<[usize; 2]>,
+    topology: ChainTopology,
 }
 
 impl ForceChains {
@@ -108,6 +190,12 @@ impl ForceChains {
         Ok(out)
     }
 
+    /// The topology these chains were built with.
+    #[must_use]
+    pub fn topology(&self) -> ChainTopology {
+        self.topology
+    }
+
     /// Number of chains.
     #[must_use]
     pub fn len(&self) -> usize {
@@ -120,13 +208,23 @@ impl ForceChains {
         self.len() == 0
     }
 
-    /// Members of chain `c` (particle indices, increasing).
+    /// Members of chain `c`: in increasing index for a network, in their order along the
+    /// chain for a linear chain (see the [module docs](self)).
     ///
     /// # Panics
     /// If `c >= self.len()`.
     #[must_use]
     pub fn chain(&self, c: usize) -> &[usize] {
         &self.members[self.offsets[c]..self.offsets[c + 1]]
+    }
+
+    /// `true` when chain `c` is a closed linear chain (its last member touches its first).
+    ///
+    /// # Panics
+    /// If `c >= self.len()`.
+    #[must_use]
+    pub fn is_closed(&self, c: usize) -> bool {
+        self.closed[c]
     }
 
     /// Iterates over the chains' member lists.
@@ -145,12 +243,27 @@ impl ForceChains {
         self.chain_of.get(i).is_some_and(Option::is_some)
     }
 
-    /// Number of particles that belong to a chain.
+    /// Number of particles that belong to at least one chain (a grain where chains cross
+    /// counts once).
     #[must_use]
     pub fn member_count(&self) -> usize {
-        self.members.len()
+        self.chain_of.iter().filter(|c| c.is_some()).count()
+    }
+
+    fn clear(&mut self, n: usize, topology: ChainTopology) {
+        self.topology = topology;
+        self.chain_of.clear();
+        self.chain_of.resize(n, None);
+        self.members.clear();
+        self.offsets.clear();
+        self.offsets.push(0);
+        self.closed.clear();
+        self.segments.clear();
     }
 }
+
+/// "No slot": an unpaired contact end in the linear search.
+const NONE: usize = usize::MAX;
 
 /// A reusable chain finder: keeps its scratch buffers between frames.
 #[derive(Clone, Debug)]
@@ -158,13 +271,23 @@ pub struct ChainFinder {
     params: ChainParams,
     cos_max: f64,
     eligible: Vec<bool>,
+    /// `adj[adj_start[j]..adj_end[j]]`: eligible contact partners of `j`, sorted, unique.
     adj_start: Vec<usize>,
+    adj_end: Vec<usize>,
     adj: Vec<usize>,
+    // Network.
     parent: Vec<usize>,
     in_triple: Vec<bool>,
     root_chain: Vec<u32>,
     fill: Vec<usize>,
     sizes: Vec<usize>,
+    // Linear: per adjacency slot `s` (the contact of `owner[s]` with `adj[s]`).
+    owner: Vec<usize>,
+    twin: Vec<usize>,
+    pass: Vec<usize>,
+    done: Vec<bool>,
+    pairs: Vec<(f64, usize, usize)>,
+    walk: Vec<usize>,
 }
 
 impl ChainFinder {
@@ -179,12 +302,19 @@ impl ChainFinder {
             cos_max: params.min_angle_deg.to_radians().cos(),
             eligible: Vec::new(),
             adj_start: Vec::new(),
+            adj_end: Vec::new(),
             adj: Vec::new(),
             parent: Vec::new(),
             in_triple: Vec::new(),
             root_chain: Vec::new(),
             fill: Vec::new(),
             sizes: Vec::new(),
+            owner: Vec::new(),
+            twin: Vec::new(),
+            pass: Vec::new(),
+            done: Vec::new(),
+            pairs: Vec::new(),
+            walk: Vec::new(),
         })
     }
 
@@ -211,6 +341,20 @@ impl ChainFinder {
         }
     }
 
+    /// `cos` of the angle `i`-`j`-`k` when it exceeds the minimal angle, else `None`.
+    fn straight<D: Dim>(&self, frame: &Frame<D>, i: usize, j: usize, k: usize) -> Option<f64> {
+        let rj = frame.positions[j];
+        let u = frame.positions[i] - rj;
+        let v = frame.positions[k] - rj;
+        let norm = (u.length_squared() * v.length_squared()).sqrt();
+        if norm == 0.0 {
+            return None;
+        }
+        // angle > min_angle  <=>  cos(angle) < cos(min_angle).
+        let dot = u.dot(v);
+        (dot < self.cos_max * norm).then(|| dot / norm)
+    }
+
     /// Finds the chains of `frame` into `out`, reusing its allocations.
     pub fn find_into<D: Dim>(
         &mut self,
@@ -218,6 +362,17 @@ impl ChainFinder {
         pressures: &Pressures,
         out: &mut ForceChains,
     ) {
+        let n = frame.positions.len();
+        self.adjacency(frame, pressures);
+        out.clear(n, self.params.topology);
+        match self.params.topology {
+            ChainTopology::Linear => self.linear(frame, out),
+            ChainTopology::Network => self.network(frame, out),
+        }
+    }
+
+    /// Eligible grains and their sorted, de-duplicated contact lists.
+    fn adjacency<D: Dim>(&mut self, frame: &Frame<D>, pressures: &Pressures) {
         let n = frame.positions.len();
         let thr = self.params.threshold;
         self.eligible.clear();
@@ -260,11 +415,7 @@ impl ChainFinder {
                 self.fill[b] += 1;
             }
         }
-        self.parent.clear();
-        self.parent.extend(0..n);
-        self.in_triple.clear();
-        self.in_triple.resize(n, false);
-        out.segments.clear();
+        self.adj_end.clear();
         for j in 0..n {
             let (s, e) = (self.adj_start[j], self.adj_start[j + 1]);
             self.adj[s..e].sort_unstable();
@@ -275,18 +426,23 @@ impl ChainFinder {
                     e2 += 1;
                 }
             }
-            let rj = frame.positions[j];
-            for x in s..e2 {
-                for y in (x + 1)..e2 {
+            self.adj_end.push(e2);
+        }
+    }
+
+    /// Connected sets of qualifying triples.
+    fn network<D: Dim>(&mut self, frame: &Frame<D>, out: &mut ForceChains) {
+        let n = frame.positions.len();
+        self.parent.clear();
+        self.parent.extend(0..n);
+        self.in_triple.clear();
+        self.in_triple.resize(n, false);
+        for j in 0..n {
+            let (s, e) = (self.adj_start[j], self.adj_end[j]);
+            for x in s..e {
+                for y in (x + 1)..e {
                     let (i, k) = (self.adj[x], self.adj[y]);
-                    let u = frame.positions[i] - rj;
-                    let v = frame.positions[k] - rj;
-                    let norm = (u.length_squared() * v.length_squared()).sqrt();
-                    if norm == 0.0 {
-                        continue;
-                    }
-                    // angle > min_angle  <=>  cos(angle) < cos(min_angle).
-                    if u.dot(v) < self.cos_max * norm {
+                    if self.straight(frame, i, j, k).is_some() {
                         self.union(i, j);
                         self.union(j, k);
                         self.in_triple[i] = true;
@@ -303,8 +459,6 @@ impl ChainFinder {
         // Number chains by their lowest member (the union-find root is the lowest index).
         self.root_chain.clear();
         self.root_chain.resize(n, u32::MAX);
-        out.chain_of.clear();
-        out.chain_of.resize(n, None);
         let mut count = 0u32;
         self.sizes.clear();
         for i in 0..n {
@@ -321,13 +475,11 @@ impl ChainFinder {
             out.chain_of[i] = Some(c);
             self.sizes[c as usize] += 1;
         }
-        out.offsets.clear();
-        out.offsets.push(0);
         for s in &self.sizes {
             out.offsets
                 .push(out.offsets.last().copied().unwrap_or(0) + s);
+            out.closed.push(false);
         }
-        out.members.clear();
         out.members.resize(*out.offsets.last().unwrap_or(&0), 0);
         // Reuse `fill` as the write cursor of each chain.
         self.fill.clear();
@@ -337,6 +489,135 @@ impl ChainFinder {
             if let Some(c) = c {
                 out.members[self.fill[*c as usize]] = i;
                 self.fill[*c as usize] += 1;
+            }
+        }
+    }
+
+    /// Slot of `j` in the contact list of `i` (both eligible and in contact).
+    fn slot(&self, i: usize, j: usize) -> usize {
+        let (s, e) = (self.adj_start[i], self.adj_end[i]);
+        s + self.adj[s..e]
+            .binary_search(&j)
+            .expect("contact lists are symmetric")
+    }
+
+    /// Follows the chain from slot `start` (the contact of `owner[start]` towards
+    /// `adj[start]`), pushing every traversed slot onto `walk`. Returns `true` when the
+    /// walk comes back to `start` (a closed chain).
+    fn follow(&mut self, start: usize) -> bool {
+        let mut s = start;
+        loop {
+            self.walk.push(s);
+            // Arriving at `adj[s]` through its slot `twin[s]`: continue through its partner.
+            let next = self.pass[self.twin[s]];
+            if next == NONE {
+                return false;
+            }
+            if next == start {
+                return true;
+            }
+            s = next;
+        }
+    }
+
+    /// Non-branching chains, straightest continuation first.
+    fn linear<D: Dim>(&mut self, frame: &Frame<D>, out: &mut ForceChains) {
+        let n = frame.positions.len();
+        let slots = self.adj.len();
+        self.owner.clear();
+        self.owner.resize(slots, 0);
+        self.pass.clear();
+        self.pass.resize(slots, NONE);
+        self.done.clear();
+        self.done.resize(slots, false);
+        for j in 0..n {
+            for s in self.adj_start[j]..self.adj_end[j] {
+                self.owner[s] = j;
+            }
+        }
+        self.twin.clear();
+        self.twin.resize(slots, NONE);
+        for j in 0..n {
+            for s in self.adj_start[j]..self.adj_end[j] {
+                self.twin[s] = self.slot(self.adj[s], j);
+            }
+        }
+        // At each grain, pair its contacts into straight passages, straightest first.
+        for j in 0..n {
+            let (s, e) = (self.adj_start[j], self.adj_end[j]);
+            self.pairs.clear();
+            for x in s..e {
+                for y in (x + 1)..e {
+                    if let Some(cos) = self.straight(frame, self.adj[x], j, self.adj[y]) {
+                        self.pairs.push((cos, x, y));
+                    }
+                }
+            }
+            // Most negative cosine = largest angle first; slots are in neighbour-index
+            // order, so ties go to the lower neighbour indices.
+            self.pairs
+                .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+            for &(_, x, y) in &self.pairs {
+                if self.pass[x] == NONE && self.pass[y] == NONE {
+                    self.pass[x] = y;
+                    self.pass[y] = x;
+                }
+            }
+        }
+        // A contact is a chain segment when one of its ends continues it.
+        let is_segment = |f: &Self, s: usize| f.pass[s] != NONE || f.pass[f.twin[s]] != NONE;
+        let mut count = 0u32;
+        for j in 0..n {
+            for s0 in self.adj_start[j]..self.adj_end[j] {
+                if self.adj[s0] < j || !is_segment(self, s0) {
+                    continue;
+                }
+                out.segments.push([j, self.adj[s0]]);
+                if self.done[s0] {
+                    continue;
+                }
+                // Walk backwards from s0 to one end, then forwards along the whole chain.
+                self.walk.clear();
+                let closed = self.follow(self.twin[s0]);
+                if !closed {
+                    let last = *self.walk.last().expect("the walk has its first slot");
+                    self.walk.clear();
+                    self.follow(self.twin[last]);
+                }
+                let first = out.members.len();
+                for &s in &self.walk {
+                    out.members.push(self.owner[s]);
+                }
+                for k in 0..self.walk.len() {
+                    let s = self.walk[k];
+                    self.done[s] = true;
+                    self.done[self.twin[s]] = true;
+                }
+                let chain = &mut out.members[first..];
+                if closed {
+                    // Start at the lowest member, towards its lower chain neighbour.
+                    let m = (0..chain.len()).min_by_key(|&k| chain[k]).unwrap_or(0);
+                    chain.rotate_left(m);
+                    if chain.len() > 2 && chain[chain.len() - 1] < chain[1] {
+                        chain[1..].reverse();
+                    }
+                } else {
+                    let end = self.adj[*self.walk.last().expect("non-empty walk")];
+                    out.members.push(end);
+                    let chain = &mut out.members[first..];
+                    // From the end with the lower index (both ends the same grain: the
+                    // lexicographically smaller direction).
+                    let rev = chain.iter().rev();
+                    if rev.lt(chain.iter()) {
+                        chain.reverse();
+                    }
+                }
+                for &i in &out.members[first..] {
+                    out.chain_of[i].get_or_insert(count);
+                }
+                out.offsets.push(out.members.len());
+                out.closed.push(closed);
+                count += 1;
             }
         }
     }

@@ -52,6 +52,12 @@ impl Bins {
         false
     }
 
+    /// `true` for logarithmic bins ([`Self::log`]).
+    #[must_use]
+    pub fn is_log(&self) -> bool {
+        self.log
+    }
+
     /// The `len() + 1` edges.
     #[must_use]
     pub fn edges(&self) -> &[f64] {
@@ -153,6 +159,12 @@ impl FragmentDistribution {
     #[must_use]
     pub fn bins(&self) -> &Bins {
         &self.bins
+    }
+
+    /// What the bins measure.
+    #[must_use]
+    pub fn measure(&self) -> SizeMeasure {
+        self.measure
     }
 
     /// Samples one frame (its time is [`Frame::time`]).

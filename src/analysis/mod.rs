@@ -27,7 +27,7 @@ pub mod observer;
 pub mod pressure;
 pub mod stats;
 
-pub use chains::{ChainFinder, ChainParams, ForceChains};
+pub use chains::{ChainFinder, ChainParams, ChainTopology, ForceChains};
 pub use fields::{Grid, GridField, PressureFields};
 pub use fragments::{
     normalise_to_max, Bins, FractureLog, FragmentDistribution, RateEstimate, SizeMeasure,

@@ -11,7 +11,7 @@
 use crate::dim::{Dim, VectorOps};
 use crate::frame::Frame;
 
-use super::chains::ForceChains;
+use super::chains::{ChainTopology, ForceChains};
 use super::pressure::Pressures;
 
 /// Mean of the largest of `l` samples uniform in `[0, p_m]`: `L/(L+1) P_m` (Eq. 25).
@@ -248,8 +248,13 @@ pub fn chain_length_histogram(chains: &ForceChains) -> Vec<u64> {
 
 /// Mean maximal normal force vs position along chains of one length (Fig. 11).
 ///
-/// Members of each chain of exactly `length` grains are ranked by their height (their
-/// coordinate along `up`, highest first): position 1 is the top grain, as in the paper.
+/// The paper: "The top particle of a chain, corresponding to the maximal y-coordinate, was
+/// defined as position 1." Heights are coordinates along `up`. For
+/// [`ChainTopology::Linear`](super::chains::ChainTopology::Linear) chains the positions
+/// follow the chain from its higher end (position 1) to its lower end (ties between the two
+/// ends keep the listed order; a closed chain starts at its highest grain towards the higher
+/// of its two neighbours). A [`ChainTopology::Network`](super::chains::ChainTopology::Network)
+/// has no order along it: its members are ranked by height, highest first (ties by index).
 /// The quantity averaged at each position is the grain's maximal normal force
 /// ([`Pressures::max_normal_force`]).
 #[derive(Clone, Debug, PartialEq)]
@@ -281,13 +286,33 @@ impl<D: Dim> ChainProfile<D> {
 
     /// Adds the chains of one frame that have exactly the profile's length.
     pub fn add(&mut self, frame: &Frame<D>, chains: &ForceChains, pressures: &Pressures) {
-        for c in chains.iter().filter(|c| c.len() == self.length) {
+        let linear = chains.topology() == ChainTopology::Linear;
+        for (c, members) in chains.iter().enumerate() {
+            if members.len() != self.length {
+                continue;
+            }
             self.order.clear();
-            self.order
-                .extend(c.iter().map(|&i| (frame.positions[i].dot(self.up), i)));
-            // Highest first; ties by index for determinism.
-            self.order
-                .sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            self.order.extend(
+                members
+                    .iter()
+                    .map(|&i| (frame.positions[i].dot(self.up), i)),
+            );
+            let n = self.order.len();
+            if !linear {
+                // Highest first; ties by index for determinism.
+                self.order
+                    .sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+            } else if chains.is_closed(c) {
+                let top = (0..n)
+                    .min_by(|&a, &b| self.order[b].0.total_cmp(&self.order[a].0))
+                    .unwrap_or(0);
+                self.order.rotate_left(top);
+                if n > 2 && self.order[n - 1].0 > self.order[1].0 {
+                    self.order[1..].reverse();
+                }
+            } else if n > 1 && self.order[n - 1].0 > self.order[0].0 {
+                self.order.reverse();
+            }
             for (pos, &(_, i)) in self.order.iter().enumerate() {
                 self.by_position[pos].add(pressures.max_normal_force[i]);
             }

@@ -13,7 +13,10 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::analysis::{exponential_max_baseline, uniform_max_baseline, GridField, Observables};
+use crate::analysis::{
+    exponential_max_baseline, uniform_max_baseline, FragmentDistribution, GridField,
+    Observables, SizeMeasure,
+};
 use crate::dim::Dim;
 use crate::io::csv::CsvWriter;
 use crate::io::picture::{ColorScale, Heatmap, LinePlot, Series, Style};
@@ -224,6 +227,112 @@ pub fn write_observables<D: Dim>(
             .caption("fraction");
         save_map(&map, dir, "field_events", opts, &mut out)?;
     }
+    Ok(out)
+}
+
+/// Writes a fragment size distribution (Fig. 5) into `dir` (created); returns the paths.
+///
+/// Files:
+/// - `fragments.csv`: one row per bin: `bin, lo, hi, centre` (bin edges and centre in the
+///   distribution's measure: mass, or radius), `mean_fraction` (mass fraction averaged over
+///   the samples: the paper's solid lines), `min_fraction`, `max_fraction` (spread over the
+///   samples), `first_fraction`, `last_fraction` (first and last sample), `last_count`
+///   (particles in the bin in the last sample);
+/// - `fragments_series.csv`: one row per sample: `time, under, over` (mass fractions below
+///   the first and above the last edge), then `f0, f1, ...` (mass fraction per bin);
+/// - the plot `fragments` (`.svg`, and `.png` with the `png` feature): every sample's
+///   fraction per bin as markers (the paper's circles), the mean as a line; logarithmic
+///   size axis for logarithmic bins (written only when there is at least one sample).
+///
+/// # Errors
+/// [`OutputError`] when a file cannot be written.
+pub fn write_fragments(
+    dir: impl AsRef<Path>,
+    dist: &FragmentDistribution,
+    opts: &ReportOptions,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let dir = dir.as_ref();
+    std::fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))?;
+    let mut out = Vec::new();
+    let bins = dist.bins();
+    let edges = bins.edges();
+    let centres = bins.centres();
+    let mean = dist.mean();
+    let rows = dist.rows();
+    let path = dir.join("fragments.csv");
+    let mut w = CsvWriter::create(
+        &path,
+        &[
+            "bin",
+            "lo",
+            "hi",
+            "centre",
+            "mean_fraction",
+            "min_fraction",
+            "max_fraction",
+            "first_fraction",
+            "last_fraction",
+            "last_count",
+        ],
+    )?;
+    for k in 0..bins.len() {
+        let col = rows.iter().map(|r| r[k]);
+        let min = col.clone().fold(f64::INFINITY, f64::min);
+        let max = col.fold(f64::NEG_INFINITY, f64::max);
+        let nan_if_empty = |x: f64| if rows.is_empty() { f64::NAN } else { x };
+        w.row(&[
+            k as f64,
+            edges[k],
+            edges[k + 1],
+            centres[k],
+            nan_if_empty(mean[k]),
+            nan_if_empty(min),
+            nan_if_empty(max),
+            rows.first().map_or(f64::NAN, |r| r[k]),
+            rows.last().map_or(f64::NAN, |r| r[k]),
+            dist.counts().last().map_or(f64::NAN, |c| f64::from(c[k])),
+        ])?;
+    }
+    out.push(w.finish()?);
+
+    let path = dir.join("fragments_series.csv");
+    let names: Vec<String> = ["time".to_string(), "under".into(), "over".into()]
+        .into_iter()
+        .chain((0..bins.len()).map(|k| format!("f{k}")))
+        .collect();
+    let header: Vec<&str> = names.iter().map(String::as_str).collect();
+    let mut w = CsvWriter::create(&path, &header)?;
+    let mut line = Vec::with_capacity(names.len());
+    for ((t, r), uo) in dist.times().iter().zip(rows).zip(dist.under_over()) {
+        line.clear();
+        line.extend([*t, uo[0], uo[1]]);
+        line.extend_from_slice(r);
+        w.row(&line)?;
+    }
+    out.push(w.finish()?);
+
+    if rows.is_empty() {
+        return Ok(out);
+    }
+    let (xs, ys): (Vec<f64>, Vec<f64>) = rows
+        .iter()
+        .flat_map(|r| centres.iter().copied().zip(r.iter().copied()))
+        .unzip();
+    let what = match dist.measure() {
+        SizeMeasure::Mass => "mass",
+        SizeMeasure::Radius => "radius",
+    };
+    let plot = LinePlot::new()
+        .title(format!(
+            "differential fragment size distribution, {} samples (Fig. 5)",
+            rows.len()
+        ))
+        .x_label(format!("particle {what} (bin centre)"))
+        .y_label("mass fraction in the bin")
+        .log_x(bins.is_log())
+        .series(Series::scatter("samples", xs, ys).style(Style::Markers))
+        .series(Series::line("mean", centres, mean));
+    save_plot(&plot, dir, "fragments", opts, &mut out)?;
     Ok(out)
 }
 

@@ -3,6 +3,7 @@
 //! message names the bad option; the example prints it with [`USAGE`] and exits with code 2.
 
 use super::Preset;
+use crate::analysis::ChainTopology;
 use std::path::PathBuf;
 
 /// Usage text of the `ball_mill` example.
@@ -27,6 +28,9 @@ Options:
                        (Weibull, Eq. 15; default 50000)
   --integrator NAME    gear6 (the paper's, default), verlet or euler
   --snapshots N        number of snapshot frames (PNG + VTK) written (default 4)
+  --chains TOPOLOGY    how force-chain triples are joined: linear (non-branching
+                       chains, the paper's reading; default) or network (connected
+                       sets of triples)
   -h, --help           print this help and exit
 ";
 
@@ -78,6 +82,8 @@ pub struct RunOptions {
     /// Characteristic fracture force of a 0.1 cm grain (force units), see
     /// [`super::BallMill::fracture_force`].
     pub strength: f64,
+    /// How force-chain triples are joined (see [`crate::analysis::chains`]).
+    pub chains: ChainTopology,
 }
 
 /// What the command line asks for.
@@ -155,6 +161,7 @@ pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Command
     let mut integrator = IntegratorChoice::Gear6;
     let mut snapshots = 4usize;
     let mut strength = super::DEFAULT_FRACTURE_FORCE;
+    let mut chains = ChainTopology::default();
     let mut k = 0;
     while k < args.len() {
         let arg = args[k].as_str();
@@ -177,6 +184,7 @@ pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Command
             "--integrator",
             "--snapshots",
             "--strength",
+            "--chains",
         ];
         if !known.contains(&name) {
             return Err(OptionsError::Unknown(arg.to_string()));
@@ -243,6 +251,9 @@ pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Command
                     .filter(|n| *n <= 1000)
                     .ok_or_else(|| invalid("an integer in [0, 1000]"))?;
             }
+            "--chains" => {
+                chains = ChainTopology::from_name(&value).ok_or_else(|| invalid("linear or network"))?;
+            }
             _ => unreachable!("checked against the known options"),
         }
         k += 1;
@@ -267,5 +278,6 @@ pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Command
         integrator,
         snapshots,
         strength,
+        chains,
     }))
 }
