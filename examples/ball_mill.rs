@@ -486,7 +486,9 @@ fn chain_summary(obs: &Observables<D2>) -> String {
     let chains: u64 = rows.iter().map(|r| r.1).sum();
     let grains: u64 = rows.iter().map(|r| r.0 as u64 * r.1).sum();
     let frames = obs.frames().max(1) as f64;
-    let fit = obs.fit().map_or("null".to_string(), |f| format!("{:.4e}", f.a));
+    let fit = obs
+        .fit()
+        .map_or("null".to_string(), |f| format!("{:.4e}", f.a));
     let profile = obs.profile();
     let ratio = profile
         .normalised_to_top()

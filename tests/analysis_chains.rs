@@ -518,7 +518,10 @@ fn symmetric_y_junction_is_broken_by_index() {
     for (a, b) in [(left, right), (right, left)] {
         let f = y_junction(a, b);
         let u = f.positions[1] - f.positions[2];
-        let (v3, v4) = (f.positions[3] - f.positions[2], f.positions[4] - f.positions[2]);
+        let (v3, v4) = (
+            f.positions[3] - f.positions[2],
+            f.positions[4] - f.positions[2],
+        );
         assert_eq!(u.dot(v3), u.dot(v4), "the test needs an exact tie");
         assert_eq!(v3.length_squared(), v4.length_squared());
         let ch = chains(&f, ChainParams::default());
@@ -641,7 +644,10 @@ fn profile_follows_a_linear_chain_and_ranks_a_network_by_height() {
     assert_eq!(f.positions[2].y, f.positions[3].y);
     let p = Pressures::from_frame(&f);
     for (params, expect) in [
-        (ChainParams::default(), [2000.0, 3000.0, 4000.0, 5000.0, 5000.0]),
+        (
+            ChainParams::default(),
+            [2000.0, 3000.0, 4000.0, 5000.0, 5000.0],
+        ),
         (network(), [4000.0, 3000.0, 2000.0, 5000.0, 5000.0]),
     ] {
         let c = ForceChains::find(&f, &p, &params).unwrap();
@@ -685,7 +691,12 @@ fn linear_chains_are_non_branching_paths_inside_the_networks() {
     let c = ForceChains::find(&f, &p, &params).unwrap();
     let net = ForceChains::find(&f, &p, &params.with_topology(ChainTopology::Network)).unwrap();
     assert!(c.len() > 20, "the test needs many chains, got {}", c.len());
-    assert!(c.len() > net.len(), "{} linear vs {} networks", c.len(), net.len());
+    assert!(
+        c.len() > net.len(),
+        "{} linear vs {} networks",
+        c.len(),
+        net.len()
+    );
     let cos_max = 140f64.to_radians().cos();
     // (grain, neighbour) pairs already continued through that grain.
     let mut continued = std::collections::BTreeSet::new();
@@ -707,7 +718,10 @@ fn linear_chains_are_non_branching_paths_inside_the_networks() {
             m.windows(3).map(|w| (w[0], w[1], w[2])).collect()
         };
         for (i, j, l) in interior {
-            let (u, v) = (f.positions[i] - f.positions[j], f.positions[l] - f.positions[j]);
+            let (u, v) = (
+                f.positions[i] - f.positions[j],
+                f.positions[l] - f.positions[j],
+            );
             assert!(u.dot(v) < cos_max * u.length() * v.length());
             assert!(continued.insert((j, i)), "contact {j}-{i} continued twice");
             assert!(continued.insert((j, l)), "contact {j}-{l} continued twice");

@@ -1,7 +1,7 @@
 //! The `ball_mill` example's option parsing, including bad options.
 
-use grist::assemblies::ball_mill::options::{parse, Command, IntegratorChoice, OptionsError};
 use grist::analysis::ChainTopology;
+use grist::assemblies::ball_mill::options::{parse, Command, IntegratorChoice, OptionsError};
 use grist::assemblies::ball_mill::Preset;
 use std::path::PathBuf;
 

@@ -540,3 +540,69 @@ fn vtk_round_trip_gives_the_same_observables() {
         other => panic!("expected a parse error, got {other:?}"),
     }
 }
+
+#[test]
+fn fragment_report_parses_back() {
+    use grist::analysis::{Bins, FragmentDistribution, SizeMeasure};
+    use grist::io::report::{write_fragments, ReportOptions};
+    // Two linear mass bins [0, 2), [2, 4). Sample at t = 0: free masses 1, 1, 3 (total 5):
+    // fractions [2/5, 3/5]; the driven mass 7 is ignored. Sample at t = 1: masses 1, 3, 3
+    // and 5 (over the last edge; total 12): fractions [1/12, 6/12], over 5/12.
+    let frame = |time: f64, masses: Vec<f64>| {
+        let n = masses.len();
+        let mut flags = vec![Flags::default(); n];
+        flags[n - 1] = Flags(Flags::DRIVEN);
+        Frame::<D2> {
+            time,
+            positions: vec![DVec2::ZERO; n],
+            radii: vec![0.1; n],
+            masses,
+            flags,
+            ..Frame::default()
+        }
+    };
+    let mut d = FragmentDistribution::new(Bins::linear(0.0, 4.0, 2).unwrap(), SizeMeasure::Mass);
+    d.sample(&frame(0.0, vec![1.0, 1.0, 3.0, 7.0]));
+    d.sample(&frame(1.0, vec![1.0, 3.0, 3.0, 5.0, 7.0]));
+    let dir = out_dir("fragments");
+    let written = write_fragments(&dir, &d, &ReportOptions::default()).unwrap();
+    let t = read_csv(dir.join("fragments.csv")).unwrap();
+    assert_eq!(t.column("lo").unwrap(), vec![0.0, 2.0]);
+    assert_eq!(t.column("hi").unwrap(), vec![2.0, 4.0]);
+    assert_eq!(t.column("centre").unwrap(), vec![1.0, 3.0]);
+    let (a0, a1, b0, b1) = (2.0 / 5.0, 3.0 / 5.0, 1.0 / 12.0, 6.0 / 12.0);
+    assert_eq!(
+        t.column("mean_fraction").unwrap(),
+        vec![(a0 + b0) / 2.0, (a1 + b1) / 2.0]
+    );
+    assert_eq!(t.column("min_fraction").unwrap(), vec![b0, b1]);
+    assert_eq!(t.column("max_fraction").unwrap(), vec![a0, a1]);
+    assert_eq!(t.column("first_fraction").unwrap(), vec![a0, a1]);
+    assert_eq!(t.column("last_fraction").unwrap(), vec![b0, b1]);
+    assert_eq!(t.column("last_count").unwrap(), vec![1.0, 2.0]);
+    let s = read_csv(dir.join("fragments_series.csv")).unwrap();
+    assert_eq!(s.column("time").unwrap(), vec![0.0, 1.0]);
+    assert_eq!(s.column("under").unwrap(), vec![0.0, 0.0]);
+    assert_eq!(s.column("over").unwrap(), vec![0.0, 5.0 / 12.0]);
+    assert_eq!(s.column("f0").unwrap(), vec![a0, b0]);
+    assert_eq!(s.column("f1").unwrap(), vec![a1, b1]);
+    let svg = std::fs::read_to_string(dir.join("fragments.svg")).unwrap();
+    // Four sample markers plus the legend's.
+    assert_eq!(svg.matches("<circle").count(), 5, "{svg}");
+    assert!(written.contains(&dir.join("fragments.svg")));
+    #[cfg(feature = "png")]
+    assert_eq!(
+        png_size(&std::fs::read(dir.join("fragments.png")).unwrap()),
+        (640, 480)
+    );
+    // Without samples: both tables (header only, NaN statistics), no plot.
+    let empty = FragmentDistribution::new(Bins::linear(0.0, 4.0, 2).unwrap(), SizeMeasure::Mass);
+    let dir = out_dir("fragments_empty");
+    assert_eq!(
+        write_fragments(&dir, &empty, &ReportOptions::default())
+            .unwrap()
+            .len(),
+        2
+    );
+    assert!(!dir.join("fragments.svg").exists());
+}

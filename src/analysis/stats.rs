@@ -250,10 +250,10 @@ pub fn chain_length_histogram(chains: &ForceChains) -> Vec<u64> {
 ///
 /// The paper: "The top particle of a chain, corresponding to the maximal y-coordinate, was
 /// defined as position 1." Heights are coordinates along `up`. For
-/// [`ChainTopology::Linear`](super::chains::ChainTopology::Linear) chains the positions
+/// [`ChainTopology::Linear`] chains the positions
 /// follow the chain from its higher end (position 1) to its lower end (ties between the two
 /// ends keep the listed order; a closed chain starts at its highest grain towards the higher
-/// of its two neighbours). A [`ChainTopology::Network`](super::chains::ChainTopology::Network)
+/// of its two neighbours). A [`ChainTopology::Network`]
 /// has no order along it: its members are ranked by height, highest first (ties by index).
 /// The quantity averaged at each position is the grain's maximal normal force
 /// ([`Pressures::max_normal_force`]).

@@ -10,12 +10,15 @@
 //!   `png` feature);
 //! - `field_pressure`, `field_above_free`, `field_above_chain`, `field_events` heat maps
 //!   (when the sampler has a grid; the event map only when events were recorded).
+//!
+//! [`write_fragments`] writes a [`FragmentDistribution`] (Fig. 5): `fragments.csv`,
+//! `fragments_series.csv` and the `fragments` plot.
 
 use std::path::{Path, PathBuf};
 
 use crate::analysis::{
-    exponential_max_baseline, uniform_max_baseline, FragmentDistribution, GridField,
-    Observables, SizeMeasure,
+    exponential_max_baseline, uniform_max_baseline, FragmentDistribution, GridField, Observables,
+    SizeMeasure,
 };
 use crate::dim::Dim;
 use crate::io::csv::CsvWriter;
@@ -185,15 +188,20 @@ pub fn write_observables<D: Dim>(
     save_plot(&pmax, dir, "chain_p_max", opts, &mut out)?;
 
     let pos: Vec<f64> = (1..=mean.len()).map(|k| k as f64).collect();
+    let top = mean.first().copied().unwrap_or(f64::NAN);
     let profile = LinePlot::new()
         .title(format!(
-            "max force along chains of L = {} ({} chains; Fig. 11)",
+            "Fig. 11: L = {}, {} chains",
             prof.length(),
             prof.chains()
         ))
         .x_label("position in chain (1 = top)")
         .y_label("mean max force / top")
-        .series(Series::scatter("measured", pos, norm).style(Style::LineMarkers));
+        .series(
+            Series::scatter("measured", pos, norm)
+                .style(Style::LineMarkers)
+                .with_errors(se.iter().map(|e| e / top).collect()),
+        );
     save_plot(&profile, dir, "chain_profile", opts, &mut out)?;
 
     if let Some(f) = obs.fields() {
@@ -323,10 +331,7 @@ pub fn write_fragments(
         SizeMeasure::Radius => "radius",
     };
     let plot = LinePlot::new()
-        .title(format!(
-            "differential fragment size distribution, {} samples (Fig. 5)",
-            rows.len()
-        ))
+        .title(format!("fragment sizes (Fig. 5), {} samples", rows.len()))
         .x_label(format!("particle {what} (bin centre)"))
         .y_label("mass fraction in the bin")
         .log_x(bins.is_log())

@@ -252,7 +252,8 @@ pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Command
                     .ok_or_else(|| invalid("an integer in [0, 1000]"))?;
             }
             "--chains" => {
-                chains = ChainTopology::from_name(&value).ok_or_else(|| invalid("linear or network"))?;
+                chains =
+                    ChainTopology::from_name(&value).ok_or_else(|| invalid("linear or network"))?;
             }
             _ => unreachable!("checked against the known options"),
         }
