@@ -1,6 +1,6 @@
-//! Cost of the section-5 observables per frame: pressures (Eq. 21), force chains, the
-//! bundled `Observables::sample` and a snapshot rendered to PNG, on a synthetic
-//! triangular packing of disks (every neighbour pair in contact, forces random in
+//! Cost of the section-5 observables per frame: pressures (Eq. 21), force chains (linear,
+//! the default, and network), the bundled `Observables::sample` and a snapshot rendered to
+//! PNG, on a synthetic triangular packing of disks (every neighbour pair in contact, forces random in
 //! [0, 4000] g cm s^-2 with a fixed seed).
 //!
 //! `cargo bench --bench analysis`
@@ -10,7 +10,8 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use glam::DVec2;
 use grist::analysis::{
-    ChainFinder, ChainParams, ForceChains, Grid, Observables, ObservablesConfig, Pressures,
+    ChainFinder, ChainParams, ChainTopology, ForceChains, Grid, Observables, ObservablesConfig,
+    Pressures,
 };
 use grist::frame::{Frame, FrameContact, Partner};
 use grist::io::picture::{ColorScale, Snapshot};
@@ -84,6 +85,11 @@ fn bench(c: &mut Criterion) {
         let mut finder = ChainFinder::new(ChainParams::default()).unwrap();
         let mut chains = ForceChains::default();
         g.bench_with_input(BenchmarkId::new("chains", particles), &f, |b, f| {
+            b.iter(|| finder.find_into(black_box(f), &p, &mut chains));
+        });
+        let network = ChainParams::default().with_topology(ChainTopology::Network);
+        let mut finder = ChainFinder::new(network).unwrap();
+        g.bench_with_input(BenchmarkId::new("chains_network", particles), &f, |b, f| {
             b.iter(|| finder.find_into(black_box(f), &p, &mut chains));
         });
         let grid = Grid::new([0.0, 0.0], [n as f64, n as f64], 40, 40).unwrap();

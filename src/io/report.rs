@@ -151,7 +151,7 @@ pub fn write_observables<D: Dim>(
     let ls: Vec<f64> = rows.iter().map(|r| r.0 as f64).collect();
     let per_frame: Vec<f64> = rows.iter().map(|r| r.1 as f64 / frames).collect();
     let lengths = LinePlot::new()
-        .title("frequency of force chains (Fig. 10 left)")
+        .title("Fig. 10 left: chain frequency")
         .x_label("chain length L (grains)")
         .y_label("chains per frame")
         .log_y(true)
@@ -159,7 +159,7 @@ pub fn write_observables<D: Dim>(
     save_plot(&lengths, dir, "chain_lengths", opts, &mut out)?;
 
     let mut pmax = LinePlot::new()
-        .title("maximal pressure in a chain (Fig. 10 right)")
+        .title("Fig. 10 right: P_max in a chain")
         .x_label("chain length L (grains)")
         .y_label("<P_max> (force units)")
         .series(
@@ -168,7 +168,7 @@ pub fn write_observables<D: Dim>(
         )
         .series(
             Series::line(
-                format!("uniform, Eq. 25, P_m = {p_m:.0}"),
+                format!("Eq. 25, P_m = {p_m:.0}"),
                 ls.clone(),
                 ls.iter()
                     .map(|l| uniform_max_baseline(*l as usize, p_m))
@@ -178,7 +178,7 @@ pub fn write_observables<D: Dim>(
         );
     if let Some(f) = fit {
         pmax = pmax.series(Series::line(
-            format!("exponential, Eq. 33, a = {:.3e}", f.a),
+            format!("Eq. 33, a = {:.2e}", f.a),
             ls.clone(),
             ls.iter()
                 .map(|l| exponential_max_baseline(*l as usize, f.a, thr))
@@ -209,7 +209,7 @@ pub fn write_observables<D: Dim>(
         let p = f.pressure.mean_per_frame();
         let scale = opts.pressure_scale.unwrap_or_else(|| data_scale(&p));
         let map = Heatmap::new(&p, grid, scale)
-            .title("time-averaged pressure per cell (Fig. 12)")
+            .title("Fig. 12: mean pressure per cell")
             .caption("sum P_i");
         save_map(&map, dir, "field_pressure", opts, &mut out)?;
         let free = f.above_free.mean_per_frame();
@@ -218,20 +218,18 @@ pub fn write_observables<D: Dim>(
         let cs = opts.count_scale.unwrap_or_else(|| data_scale(&both));
         let thr = f.threshold();
         let map = Heatmap::new(&free, grid, cs)
-            .title(format!(
-                "grains with P > {thr} outside chains (Fig. 13 top)"
-            ))
+            .title(format!("Fig. 13 top: P > {thr}, no chain"))
             .caption("per frame");
         save_map(&map, dir, "field_above_free", opts, &mut out)?;
         let map = Heatmap::new(&chain, grid, cs)
-            .title(format!("grains with P > {thr} in chains (Fig. 13 bottom)"))
+            .title(format!("Fig. 13 bottom: P > {thr}, chain"))
             .caption("per frame");
         save_map(&map, dir, "field_above_chain", opts, &mut out)?;
     }
     if let Some(ev) = obs.events().filter(|e| total(e) > 0.0) {
         let fr = ev.fraction();
         let map = Heatmap::new(&fr, *ev.grid(), data_scale(&fr))
-            .title("fracture locations (Fig. 7)")
+            .title("Fig. 7: fracture locations")
             .caption("fraction");
         save_map(&map, dir, "field_events", opts, &mut out)?;
     }
