@@ -36,7 +36,9 @@
 //! The length `L` of a chain is its number of grains (the paper: "purely the number of
 //! particles belonging to the chain"), so the shortest chain has 3. A linear chain that
 //! closes on itself (possible from 13 grains on, since each grain turns it by less than
-//! `180 - min_angle` degrees) is a closed chain of as many grains as it has contacts.
+//! `180 - min_angle` degrees) is a closed chain of as many grains as it has contacts; one
+//! that runs through a grain twice (crossing itself, which takes a loop of about ten grains)
+//! lists that grain twice and counts it twice in `L`.
 //!
 //! The result is deterministic and does not depend on the order or orientation of the
 //! contact list. Chains are numbered in the order of their lowest member (linear chains
