@@ -56,6 +56,12 @@ pub trait VectorOps:
     fn component(self, k: usize) -> f64;
     /// Builds a value from its components (`c.len() >= COMPONENTS`).
     fn from_components(c: &[f64]) -> Self;
+    /// Sum of the components: finite when every component is (NaN and infinities
+    /// propagate), so one sum over many values tests them all for finiteness.
+    #[inline]
+    fn component_sum(self) -> f64 {
+        (0..Self::COMPONENTS).map(|k| self.component(k)).sum()
+    }
 }
 
 impl VectorOps for f64 {
@@ -156,6 +162,32 @@ pub trait Dim: Copy + Clone + Debug + Default + Send + Sync + 'static + sealed::
     fn fallback_normal() -> Self::Vector;
     /// Unit vector along axis `k`.
     fn unit(k: usize) -> Self::Vector;
+    /// Viscous friction capped by Coulomb: `-slip min(m_gamma, cap / |slip|)` (force), for
+    /// a slip velocity `slip` perpendicular to the unit contact `normal`, a viscous
+    /// coefficient `m_gamma` (mass / time, `m_eff gamma_T` in Eq. 5) and the Coulomb cap
+    /// `cap = mu |F_N|` (force). Zero slip gives zero force.
+    ///
+    /// In 2D the slip lies on the tangent `t = perp(normal)`, so its signed length is the
+    /// dot product `u = slip . t` and the capped force is `-t clamp(m_gamma u, -cap, cap)`:
+    /// no square root and no division in the force loop. In 3D the slip's length is
+    /// needed. A NaN in the viscous force propagates (it is not clamped away).
+    fn capped_viscous(
+        slip: Self::Vector,
+        normal: Self::Vector,
+        m_gamma: f64,
+        cap: f64,
+    ) -> Self::Vector;
+}
+
+/// `x` limited to `[-cap, cap]`, NaN kept (the comparisons are false for NaN).
+#[inline]
+fn clamp_keep_nan(x: f64, cap: f64) -> f64 {
+    let x = if x < -cap { -cap } else { x };
+    if x > cap {
+        cap
+    } else {
+        x
+    }
 }
 
 /// Two dimensions: disks with scalar spin about z.
@@ -204,6 +236,11 @@ impl Dim for D2 {
         } else {
             DVec2::Y
         }
+    }
+    #[inline]
+    fn capped_viscous(slip: DVec2, normal: DVec2, m_gamma: f64, cap: f64) -> DVec2 {
+        let t = normal.perp();
+        t * -clamp_keep_nan(m_gamma * slip.dot(t), cap)
     }
 }
 
@@ -255,11 +292,66 @@ impl Dim for D3 {
             _ => DVec3::Z,
         }
     }
+    #[inline]
+    fn capped_viscous(slip: DVec3, _normal: DVec3, m_gamma: f64, cap: f64) -> DVec3 {
+        let s2 = slip.length_squared();
+        if s2 == 0.0 {
+            return DVec3::ZERO;
+        }
+        // min(m gamma, cap / s) is the choice `m gamma s > cap` without a branch.
+        -(slip * m_gamma.min(cap / s2.sqrt()))
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Both dimensions against the definition `-slip min(m_gamma, cap / |slip|)`: sticking,
+    /// sliding in either direction along the tangent, zero slip, and NaN propagation.
+    #[test]
+    fn capped_viscous_matches_the_definition() {
+        let reference = |slip: DVec3, m_gamma: f64, cap: f64| {
+            let s = slip.length();
+            if s == 0.0 {
+                DVec3::ZERO
+            } else {
+                -slip * m_gamma.min(cap / s)
+            }
+        };
+        let n2 = DVec2::new(0.6, 0.8);
+        let t2 = n2.perp();
+        for (u, m_gamma, cap) in [
+            (0.3, 2.0, 1.0),   // sticking: 0.6 < 1
+            (0.3, 2.0, 0.5),   // sliding: 0.6 > 0.5
+            (-0.3, 2.0, 0.5),  // sliding backwards
+            (-0.3, 2.0, 10.0), // sticking backwards
+            (0.0, 2.0, 1.0),   // no slip
+            (0.3, 0.0, 1.0),   // frictionless
+            (0.3, 2.0, 0.0),   // no normal force
+        ] {
+            let slip = t2 * u;
+            let want = reference(slip.extend(0.0), m_gamma, cap);
+            let got = D2::capped_viscous(slip, n2, m_gamma, cap);
+            assert!(
+                (got - want.truncate()).length() <= 1e-15,
+                "2D u {u} m_gamma {m_gamma} cap {cap}: {got} against {want}"
+            );
+            let n3 = DVec3::new(0.0, 0.6, 0.8);
+            let slip3 = DVec3::new(0.0, -0.8, 0.6) * u + DVec3::X * (0.5 * u);
+            let want3 = reference(slip3, m_gamma, cap);
+            let got3 = D3::capped_viscous(slip3, n3, m_gamma, cap);
+            assert!(
+                (got3 - want3).length() <= 1e-15,
+                "3D u {u}: {got3} against {want3}"
+            );
+        }
+        // Sliding: the force has the cap's length and opposes the slip.
+        let f = D2::capped_viscous(t2 * 0.3, n2, 2.0, 0.5);
+        assert!((f.length() - 0.5).abs() < 1e-15 && f.dot(t2) < 0.0);
+        assert!(D2::capped_viscous(t2 * f64::NAN, n2, 2.0, 0.5).x.is_nan());
+        assert!(D2::capped_viscous(t2 * 0.3, n2, f64::NAN, 0.5).x.is_nan());
+    }
 
     #[test]
     fn spin_cross_matches_cross_convention_2d() {

@@ -121,6 +121,19 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
             .any(|(x, r)| (*x - *r).length_squared() > limit)
     }
 
+    /// The reference positions of the last rebuild and the squared half skin, when the
+    /// list is current for `n` particles (not invalidated, same count); `None` when it must
+    /// be rebuilt whatever the positions. With these a caller can fold the displacement
+    /// test of [`Self::needs_rebuild`] into a pass of its own over the positions.
+    #[must_use]
+    pub fn displacement_reference(&self, n: usize) -> Option<(&[D::Vector], f64)> {
+        if self.dirty || self.reference.len() != n {
+            None
+        } else {
+            Some((&self.reference, 0.25 * self.skin * self.skin))
+        }
+    }
+
     /// Rebuilds if needed; returns whether it did.
     pub fn update(&mut self, p: &Particles<D>) -> bool {
         if self.needs_rebuild(p) {

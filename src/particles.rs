@@ -294,6 +294,26 @@ impl<D: Dim> Particles<D> {
             + self.index_of.capacity() * size_of::<u32>()
     }
 
+    /// `true` when every particle's position, velocity, spin and force are finite.
+    ///
+    /// One pass that sums all components (vectorised): the sum is finite when every
+    /// component is; a sum of finite values that overflows returns `false` although
+    /// nothing is wrong, so callers that report an error scan for the culprit.
+    #[must_use]
+    pub fn all_finite(&self) -> bool {
+        let mut sum = 0.0;
+        for (((x, v), w), f) in self
+            .pos
+            .iter()
+            .zip(&self.vel)
+            .zip(&self.spin)
+            .zip(&self.force)
+        {
+            sum += x.component_sum() + v.component_sum() + w.component_sum() + f.component_sum();
+        }
+        sum.is_finite()
+    }
+
     /// Number of free (integrated) particles.
     #[must_use]
     pub fn free_count(&self) -> usize {

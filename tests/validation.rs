@@ -413,6 +413,46 @@ fn a_run_that_turns_non_finite_names_the_particle() {
     assert!(matches!(any, grist::Error::Step(_)));
 }
 
+/// Steps the poisoned collision with `integrator` until it fails; asserts that the failing
+/// step is the first whose forces are non-finite (the state before it was finite, so the
+/// check in the correction loop did not let a step pass) and that it names a colliding disk.
+fn stops_at_the_poisoned_step<I: Integrator<D2>>(integrator: I) {
+    let name = integrator.name();
+    let mut sim = Simulation::<D2, _, _>::builder(Poisoned, integrator)
+        .particle(ParticleSpec::new(DVec2::new(5.0, 0.0), 0.1))
+        .particle(
+            ParticleSpec::new(DVec2::new(0.0, 0.2001), 0.1).with_velocity(DVec2::new(0.0, -10.0)),
+        )
+        .particle(ParticleSpec::new(DVec2::ZERO, 0.1))
+        .build()
+        .unwrap();
+    for _ in 0..100_000 {
+        assert!(
+            sim.particles().all_finite(),
+            "{name}: a step passed non-finite"
+        );
+        match sim.step() {
+            Ok(()) => {}
+            Err(StepError::NonFinite { particle, step, .. }) => {
+                assert!(particle == ParticleId(1) || particle == ParticleId(2));
+                assert_eq!(step, sim.steps(), "{name}");
+                let f = sim.particles().force[1];
+                assert!(!f.is_finite(), "{name}: forces of the failing step {f}");
+                return;
+            }
+            Err(e) => panic!("{name}: {e:?}"),
+        }
+    }
+    panic!("{name}: the poisoned collision never failed");
+}
+
+#[test]
+fn every_integrator_stops_at_the_step_that_turns_non_finite() {
+    stops_at_the_poisoned_step(Gear6::new());
+    stops_at_the_poisoned_step(VelocityVerlet::new());
+    stops_at_the_poisoned_step(SymplecticEuler);
+}
+
 /// Frictionless ghosts pass through each other: the run stops when two overlap by more than
 /// the smaller radius, naming both.
 #[derive(Clone, Debug)]

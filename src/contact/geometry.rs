@@ -51,12 +51,6 @@ impl<D: Dim> ContactGeometry<D> {
     }
 }
 
-/// Effective mass from inverse masses (0 for driven particles).
-#[inline]
-fn effective_mass(inv_i: f64, inv_j: f64) -> f64 {
-    1.0 / (inv_i + inv_j)
-}
-
 /// Geometry of the pair `i`, `j`, or `None` when they do not overlap.
 ///
 /// Coincident centres (`|r_ij| = 0`) use [`Dim::fallback_normal`] (+x), so no NaN arises.
@@ -105,10 +99,14 @@ pub(crate) fn touching_geometry<D: Dim>(
 ) -> ContactGeometry<D> {
     let rsum = ri + rj;
     let dist = dist2.sqrt();
-    let normal = if dist > 0.0 {
-        d / dist
+    let inv_sum = inv_mi + inv_mj;
+    // One division gives both 1 / |d| and m_eff = 1 / (1/m_i + 1/m_j):
+    // q = 1 / (|d| inv_sum), so 1 / |d| = q inv_sum and m_eff = q |d|.
+    let (normal, m_eff) = if dist > 0.0 {
+        let q = 1.0 / (dist * inv_sum);
+        (d * (q * inv_sum), q * dist)
     } else {
-        D::fallback_normal()
+        (D::fallback_normal(), 1.0 / inv_sum)
     };
     let vij = vi - vj;
     let vs = vij - D::spin_cross(wi * ri + wj * rj, normal);
@@ -119,7 +117,7 @@ pub(crate) fn touching_geometry<D: Dim>(
         overlap: rsum - dist,
         normal_velocity: vn,
         slip,
-        m_eff: effective_mass(inv_mi, inv_mj),
+        m_eff,
         radius_i: ri,
         radius_j: rj,
         dt,

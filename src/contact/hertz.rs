@@ -277,7 +277,12 @@ impl<D: Dim> ContactLaw<D> for Hertz {
     fn force(&self, g: &ContactGeometry<D>, _h: &mut ()) -> ContactForce<D> {
         let r_eff = Self::effective_radius(g.radius_i, g.radius_j);
         let f_n = self.normal_force(g.overlap, g.normal_velocity, r_eff);
-        let ft = viscous_coulomb::<D>(g.slip, g.m_eff * self.gamma_t, self.mu * f_n.abs());
+        let ft = viscous_coulomb::<D>(
+            g.slip,
+            g.normal,
+            g.m_eff * self.gamma_t,
+            self.mu * f_n.abs(),
+        );
         ContactForce {
             normal: f_n,
             tangential: ft,

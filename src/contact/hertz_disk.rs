@@ -268,7 +268,12 @@ impl<D: Dim> ContactLaw<D> for HertzDisk {
         let f_n = self
             .normal_mode
             .apply(self.elastic_force(g.overlap, s) - g.m_eff * self.gamma_n * g.normal_velocity);
-        let ft = viscous_coulomb::<D>(g.slip, g.m_eff * self.gamma_t, self.mu * f_n.abs());
+        let ft = viscous_coulomb::<D>(
+            g.slip,
+            g.normal,
+            g.m_eff * self.gamma_t,
+            self.mu * f_n.abs(),
+        );
         ContactForce {
             normal: f_n,
             tangential: ft,

@@ -1,7 +1,7 @@
 //! The paper's contact law (Buchholtz, Freund & Pöschel 2000, Eq. 4-5).
 
 use super::{ContactForce, ContactGeometry, ContactLaw, ContactTimescale};
-use crate::dim::{Dim, VectorOps};
+use crate::dim::Dim;
 use crate::error::{non_negative, positive, ConfigError};
 
 /// Whether the normal force may become attractive (MODEL.md section 2).
@@ -118,20 +118,16 @@ impl PaperLaw {
     }
 }
 
-/// Viscous tangential force capped by Coulomb: `-v_t min(m gamma_t, mu |F_N| / |v_t|)`.
+/// Viscous tangential force capped by Coulomb: `-v_t min(m gamma_t, mu |F_N| / |v_t|)`
+/// (Eq. 5), for the slip `v_t` of a contact with unit `normal` (see [`Dim::capped_viscous`]).
 #[inline]
-pub(super) fn viscous_coulomb<D: Dim>(slip: D::Vector, m_gamma_t: f64, cap: f64) -> D::Vector {
-    let s2 = slip.length_squared();
-    if s2 == 0.0 {
-        return D::Vector::ZERO;
-    }
-    let s = s2.sqrt();
-    let coeff = if m_gamma_t * s > cap {
-        cap / s
-    } else {
-        m_gamma_t
-    };
-    -(slip * coeff)
+pub(super) fn viscous_coulomb<D: Dim>(
+    slip: D::Vector,
+    normal: D::Vector,
+    m_gamma_t: f64,
+    cap: f64,
+) -> D::Vector {
+    D::capped_viscous(slip, normal, m_gamma_t, cap)
 }
 
 impl<D: Dim> ContactLaw<D> for PaperLaw {
@@ -142,7 +138,12 @@ impl<D: Dim> ContactLaw<D> for PaperLaw {
         let f_n = self
             .normal_mode
             .apply(self.stiffness * g.overlap - g.m_eff * self.gamma_n * g.normal_velocity);
-        let ft = viscous_coulomb::<D>(g.slip, g.m_eff * self.gamma_t, self.mu * f_n.abs());
+        let ft = viscous_coulomb::<D>(
+            g.slip,
+            g.normal,
+            g.m_eff * self.gamma_t,
+            self.mu * f_n.abs(),
+        );
         ContactForce {
             normal: f_n,
             tangential: ft,

@@ -166,7 +166,7 @@ fn correct_rows<D: Dim>(
     ang: &mut [[D::Angular; 4]],
     c: [f64; 6],
     dt: f64,
-) {
+) -> f64 {
     let s = 0.5 * dt * dt;
     let c1 = c[1] * (1.0 / dt);
     let rows = x
@@ -177,6 +177,8 @@ fn correct_rows<D: Dim>(
         .zip(im.iter().zip(ii))
         .zip(flags)
         .zip(lin.iter_mut().zip(ang));
+    // Sum of the new positions, velocities and spins: finite when all are.
+    let mut sum = 0.0;
     for ((((((x, v), w), (f, t)), (im, ii)), flags), (r, q)) in rows {
         if flags.is_driven() {
             continue;
@@ -196,7 +198,9 @@ fn correct_rows<D: Dim>(
         q[3] += delta * c[5];
         flush_tiny(r);
         flush_tiny(q);
+        sum += x.component_sum() + v.component_sum() + w.component_sum();
     }
+    sum
 }
 
 /// Predicts `(r0, r1, r2..r5)` in place (Pascal triangle).
@@ -233,6 +237,43 @@ fn flush_tiny<V: VectorOps>(r: &mut [V; 4]) {
         if any {
             *rk = V::from_components(&c);
         }
+    }
+}
+
+impl<D: Dim> Gear6<D> {
+    /// Corrects and returns the sum of the new positions, velocities and spins.
+    #[inline]
+    fn correct_summing(&mut self, p: &mut Particles<D>, dt: f64) -> f64 {
+        let n = p.len();
+        let coefficients = self.coefficients;
+        let rows = |(((x, v), w), (f, t), (im, ii), fl, (lin, ang)): CorrectRows<'_, D>| {
+            correct_rows::<D>(x, v, w, f, t, im, ii, fl, lin, ang, coefficients, dt)
+        };
+        let cols = (
+            ((&mut p.pos[..n], &mut p.vel[..n]), &mut p.spin[..n]),
+            (&p.force[..n], &p.torque[..n]),
+            (&p.inv_mass[..n], &p.inv_inertia[..n]),
+            &p.flags[..n],
+            (&mut self.lin[..n], &mut self.ang[..n]),
+        );
+        #[cfg(feature = "parallel")]
+        if n > super::PARTICLE_CHUNK {
+            use rayon::prelude::*;
+            let c = super::PARTICLE_CHUNK;
+            let (((x, v), w), (f, t), (im, ii), fl, (lin, ang)) = cols;
+            return x
+                .par_chunks_mut(c)
+                .zip(v.par_chunks_mut(c))
+                .zip(w.par_chunks_mut(c))
+                .zip(f.par_chunks(c).zip(t.par_chunks(c)))
+                .zip(im.par_chunks(c).zip(ii.par_chunks(c)))
+                .zip(fl.par_chunks(c))
+                .zip(lin.par_chunks_mut(c).zip(ang.par_chunks_mut(c)))
+                .map(|((((a, ft), m), fl), s)| (a, ft, m, fl, s))
+                .map(rows)
+                .sum();
+        }
+        rows(cols)
     }
 }
 
@@ -281,35 +322,14 @@ impl<D: Dim> Integrator<D> for Gear6<D> {
 
     #[inline]
     fn correct(&mut self, p: &mut Particles<D>, dt: f64) {
-        let n = p.len();
-        let coefficients = self.coefficients;
-        let rows = |(((x, v), w), (f, t), (im, ii), fl, (lin, ang)): CorrectRows<'_, D>| {
-            correct_rows::<D>(x, v, w, f, t, im, ii, fl, lin, ang, coefficients, dt);
-        };
-        let cols = (
-            ((&mut p.pos[..n], &mut p.vel[..n]), &mut p.spin[..n]),
-            (&p.force[..n], &p.torque[..n]),
-            (&p.inv_mass[..n], &p.inv_inertia[..n]),
-            &p.flags[..n],
-            (&mut self.lin[..n], &mut self.ang[..n]),
-        );
-        #[cfg(feature = "parallel")]
-        if n > super::PARTICLE_CHUNK {
-            use rayon::prelude::*;
-            let c = super::PARTICLE_CHUNK;
-            let (((x, v), w), (f, t), (im, ii), fl, (lin, ang)) = cols;
-            x.par_chunks_mut(c)
-                .zip(v.par_chunks_mut(c))
-                .zip(w.par_chunks_mut(c))
-                .zip(f.par_chunks(c).zip(t.par_chunks(c)))
-                .zip(im.par_chunks(c).zip(ii.par_chunks(c)))
-                .zip(fl.par_chunks(c))
-                .zip(lin.par_chunks_mut(c).zip(ang.par_chunks_mut(c)))
-                .map(|((((a, ft), m), fl), s)| (a, ft, m, fl, s))
-                .for_each(rows);
-            return;
-        }
-        rows(cols);
+        self.correct_summing(p, dt);
+    }
+
+    /// Tests the corrected positions, velocities and spins in the correction loop (the
+    /// forces enter all three).
+    #[inline]
+    fn correct_and_check(&mut self, p: &mut Particles<D>, dt: f64) -> bool {
+        self.correct_summing(p, dt).is_finite()
     }
 
     fn on_push(&mut self, p: &Particles<D>, dt: f64) {

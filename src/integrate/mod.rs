@@ -51,6 +51,20 @@ pub trait Integrator<D: Dim>: Clone + Send + Sync + std::fmt::Debug {
     /// Completes the step with the forces evaluated at the predicted state.
     fn correct(&mut self, particles: &mut Particles<D>, dt: f64);
 
+    /// [`Self::correct`], then whether every particle's position, velocity, spin and force
+    /// are finite (`false` when one may not be: the simulation then scans for it and stops
+    /// with [`crate::StepError::NonFinite`]).
+    ///
+    /// The default corrects and then scans the columns ([`Particles::all_finite`]).
+    /// Integrators override it to test inside their correction loop (one pass over the
+    /// particles instead of two); an override may leave out a quantity that stays finite
+    /// when the tested ones are, such as velocity Verlet's positions, advanced by the
+    /// half-step velocity that also enters the tested new velocity.
+    fn correct_and_check(&mut self, particles: &mut Particles<D>, dt: f64) -> bool {
+        self.correct(particles, dt);
+        particles.all_finite()
+    }
+
     /// A particle was appended at index `particles.len() - 1`.
     fn on_push(&mut self, particles: &Particles<D>, dt: f64);
 

@@ -1,7 +1,7 @@
 //! Velocity Verlet.
 
 use super::Integrator;
-use crate::dim::Dim;
+use crate::dim::{Dim, VectorOps};
 use crate::particles::{Flags, Particles};
 
 /// Velocity Verlet (kick-drift-kick) for translation and rotation:
@@ -131,7 +131,7 @@ fn correct_rows<D: Dim>(
     hv: &[D::Vector],
     hw: &[D::Angular],
     dt: f64,
-) {
+) -> f64 {
     let h2 = 0.5 * dt;
     let rows = v
         .iter_mut()
@@ -140,12 +140,60 @@ fn correct_rows<D: Dim>(
         .zip(im.iter().zip(ii))
         .zip(flags)
         .zip(hv.iter().zip(hw));
+    // Sum of the new velocities and spins: finite when all are (see `correct_and_check`).
+    let mut sum = 0.0;
     for (((((v, w), (f, t)), (im, ii)), flags), (hv, hw)) in rows {
         if flags.is_driven() {
             continue;
         }
         *v = *hv + *f * (*im * h2);
         *w = *hw + *t * (*ii * h2);
+        sum += v.component_sum() + w.component_sum();
+    }
+    sum
+}
+
+impl<D: Dim> VelocityVerlet<D> {
+    /// Corrects and returns the sum of the new velocities and spins.
+    #[inline]
+    fn correct_summing(&mut self, p: &mut Particles<D>, dt: f64) -> f64 {
+        let n = p.len();
+        let rows = |((((((v, w), f), t), im), ii), fl, (hv, hw)): CorrectRows<'_, D>| {
+            correct_rows::<D>(v, w, f, t, im, ii, fl, hv, hw, dt)
+        };
+        let cols = (
+            (
+                (
+                    (
+                        ((&mut p.vel[..n], &mut p.spin[..n]), &p.force[..n]),
+                        &p.torque[..n],
+                    ),
+                    &p.inv_mass[..n],
+                ),
+                &p.inv_inertia[..n],
+            ),
+            &p.flags[..n],
+            (&self.half_vel[..n], &self.half_spin[..n]),
+        );
+        #[cfg(feature = "parallel")]
+        if n > super::PARTICLE_CHUNK {
+            use rayon::prelude::*;
+            let c = super::PARTICLE_CHUNK;
+            let ((((((v, w), f), t), im), ii), fl, (hv, hw)) = cols;
+            return v
+                .par_chunks_mut(c)
+                .zip(w.par_chunks_mut(c))
+                .zip(f.par_chunks(c))
+                .zip(t.par_chunks(c))
+                .zip(im.par_chunks(c))
+                .zip(ii.par_chunks(c))
+                .zip(fl.par_chunks(c))
+                .zip(hv.par_chunks(c).zip(hw.par_chunks(c)))
+                .map(|((a, fl), h)| (a, fl, h))
+                .map(rows)
+                .sum();
+        }
+        rows(cols)
     }
 }
 
@@ -206,42 +254,15 @@ impl<D: Dim> Integrator<D> for VelocityVerlet<D> {
 
     #[inline]
     fn correct(&mut self, p: &mut Particles<D>, dt: f64) {
-        let n = p.len();
-        let rows = |((((((v, w), f), t), im), ii), fl, (hv, hw)): CorrectRows<'_, D>| {
-            correct_rows::<D>(v, w, f, t, im, ii, fl, hv, hw, dt);
-        };
-        let cols = (
-            (
-                (
-                    (
-                        ((&mut p.vel[..n], &mut p.spin[..n]), &p.force[..n]),
-                        &p.torque[..n],
-                    ),
-                    &p.inv_mass[..n],
-                ),
-                &p.inv_inertia[..n],
-            ),
-            &p.flags[..n],
-            (&self.half_vel[..n], &self.half_spin[..n]),
-        );
-        #[cfg(feature = "parallel")]
-        if n > super::PARTICLE_CHUNK {
-            use rayon::prelude::*;
-            let c = super::PARTICLE_CHUNK;
-            let ((((((v, w), f), t), im), ii), fl, (hv, hw)) = cols;
-            v.par_chunks_mut(c)
-                .zip(w.par_chunks_mut(c))
-                .zip(f.par_chunks(c))
-                .zip(t.par_chunks(c))
-                .zip(im.par_chunks(c))
-                .zip(ii.par_chunks(c))
-                .zip(fl.par_chunks(c))
-                .zip(hv.par_chunks(c).zip(hw.par_chunks(c)))
-                .map(|((a, fl), h)| (a, fl, h))
-                .for_each(rows);
-            return;
-        }
-        rows(cols);
+        self.correct_summing(p, dt);
+    }
+
+    /// Tests the new velocities and spins in the correction loop. Positions need no test:
+    /// the half-step velocity that advanced them also enters the new velocity, and the
+    /// forces enter it too.
+    #[inline]
+    fn correct_and_check(&mut self, p: &mut Particles<D>, dt: f64) -> bool {
+        self.correct_summing(p, dt).is_finite()
     }
 
     fn on_push(&mut self, p: &Particles<D>, _dt: f64) {

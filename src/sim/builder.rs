@@ -331,6 +331,9 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
             thickness: builder_view.thickness,
             min_radius_hint: builder_view.min_radius_hint,
             structure_changed: false,
+            edits: 0,
+            drive_index: Vec::new(),
+            drive_index_edits: None,
             pending_error: None,
             #[cfg(feature = "parallel")]
             par: Default::default(),

@@ -93,6 +93,13 @@ pub struct Simulation<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>
     pub(crate) thickness: f64,
     min_radius_hint: Option<f64>,
     structure_changed: bool,
+    /// Insertions plus removals so far: a step whose breakage model edited the store
+    /// checks all particles for finiteness, not only those the integrator corrected.
+    edits: u64,
+    /// Dense indices of the driven groups' members (see `drive`) and the edit count they
+    /// were looked up at.
+    drive_index: Vec<u32>,
+    drive_index_edits: Option<u64>,
     pending_error: Option<StepError>,
     #[cfg(feature = "parallel")]
     par: parallel::Scratch<D>,
@@ -386,7 +393,6 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     pub(crate) fn initialise(&mut self) {
         self.drive(0.0);
         self.neighbor.invalidate();
-        self.neighbor.update(&self.particles);
         self.compute_forces();
         self.pending_error = None;
         self.integrator.setup(&self.particles, self.dt);
@@ -394,15 +400,33 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
 
     fn drive(&mut self, t: f64) {
         let p = &mut self.particles;
+        // Dense indices of all members, group after group (`u32::MAX`: removed), looked
+        // up again only after insertions or removals.
+        if self.drive_index_edits != Some(self.edits) {
+            self.drive_index.clear();
+            for g in &self.groups {
+                self.drive_index.extend(
+                    g.members
+                        .iter()
+                        .map(|id| p.index(*id).map_or(u32::MAX, |i| i as u32)),
+                );
+            }
+            self.drive_index_edits = Some(self.edits);
+        }
+        let mut rest = &self.drive_index[..];
         for g in &self.groups {
             let placement = g.motion.at(t);
-            for (id, start) in g.members.iter().zip(&g.start) {
-                if let Some(i) = p.index(*id) {
-                    let (x, v, w) = placement.place(*start);
-                    p.pos[i] = x;
-                    p.vel[i] = v;
-                    p.spin[i] = w;
+            let (index, tail) = rest.split_at(g.members.len());
+            rest = tail;
+            for (&i, start) in index.iter().zip(&g.start) {
+                if i == u32::MAX {
+                    continue;
                 }
+                let (x, v, w) = placement.place(*start);
+                let i = i as usize;
+                p.pos[i] = x;
+                p.vel[i] = v;
+                p.spin[i] = w;
             }
         }
     }
@@ -421,14 +445,23 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         self.drive(t_new);
         self.time = t_new;
         self.step += 1;
-        self.neighbor.update(&self.particles);
         self.compute_forces();
-        self.integrator.correct(&mut self.particles, self.dt);
+        let finite = self
+            .integrator
+            .correct_and_check(&mut self.particles, self.dt);
         if let Some(e) = self.pending_error.take() {
             return Err(e);
         }
+        let edits = self.edits;
         B::after_step(self)?;
-        self.check_finite()
+        if !finite {
+            self.find_non_finite()
+        } else if self.edits != edits {
+            // The model inserted or removed particles: check them all.
+            self.check_finite()
+        } else {
+            Ok(())
+        }
     }
 
     /// Takes `n` steps.
@@ -453,16 +486,16 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
 
     fn check_finite(&self) -> Result<(), StepError> {
         let p = &self.particles;
-        // Fast path: a sum of all components is finite when every component is (NaN and
-        // infinities propagate); only an overflowing sum of finite values takes the slow
-        // path, which then finds nothing.
-        let mut sum = 0.0;
-        for (((x, v), w), f) in p.pos.iter().zip(&p.vel).zip(&p.spin).zip(&p.force) {
-            sum += component_sum(*x) + component_sum(*v) + component_sum(*w) + component_sum(*f);
-        }
-        if sum.is_finite() {
+        if p.all_finite() {
             return Ok(());
         }
+        self.find_non_finite()
+    }
+
+    /// The first particle whose position, velocity, spin or force is not finite (`Ok` when
+    /// none is: a finiteness sum can overflow on finite values).
+    fn find_non_finite(&self) -> Result<(), StepError> {
+        let p = &self.particles;
         for i in 0..p.len() {
             let quantity = if !p.pos[i].is_finite() {
                 "position"
@@ -485,12 +518,14 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         Ok(())
     }
 
-    /// Evaluates all forces and torques at the current state (stage 4).
+    /// Brings the pair list up to date and evaluates all forces and torques at the current
+    /// state (stages 3 and 4).
     pub(crate) fn compute_forces(&mut self) {
         // Both loops give bit-identical forces (see `parallel`): one thread takes the
         // one-pass loop, which needs no per-pair buffer.
         #[cfg(feature = "parallel")]
         let deep = if rayon::current_num_threads() > 1 {
+            self.neighbor.update(&self.particles);
             self.pair_forces_parallel()
         } else {
             self.pair_forces_serial()
@@ -512,24 +547,44 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         }
     }
 
-    /// Gravity and pair forces in one pass over the pair list; returns the first pair (in
-    /// list order) that overlaps by more than the smaller radius.
+    /// Gravity, the pair list's update and pair forces; returns the first pair (in list
+    /// order) that overlaps by more than the smaller radius.
+    ///
+    /// The pass that resets forces to gravity also runs the list's half-skin displacement
+    /// test, so the positions are streamed once for both.
     fn pair_forces_serial(&mut self) -> Option<(usize, usize, f64)> {
         let p = &mut self.particles;
         let n = p.len();
         let gravity = self.gravity;
-        for (((f, t), m), flags) in p.force[..n]
+        let rows = p.force[..n]
             .iter_mut()
             .zip(&mut p.torque[..n])
             .zip(&p.mass[..n])
-            .zip(&p.flags[..n])
-        {
+            .zip(&p.flags[..n]);
+        let reset = |(((f, t), m), flags): ResetRow<'_, D>| {
             *f = if flags.is_driven() {
                 D::Vector::ZERO
             } else {
                 gravity * *m
             };
             *t = D::Angular::ZERO;
+        };
+        let moved = match self.neighbor.displacement_reference(n) {
+            Some((reference, limit)) => {
+                let mut moved = false;
+                for (row, (x, r)) in rows.zip(p.pos[..n].iter().zip(reference)) {
+                    reset(row);
+                    moved |= (*x - *r).length_squared() > limit;
+                }
+                moved
+            }
+            None => {
+                rows.for_each(reset);
+                true
+            }
+        };
+        if moved {
+            self.neighbor.rebuild(p);
         }
         let cols = kernel::columns!(p, n);
         let ctx = kernel::Context {
@@ -733,6 +788,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         self.integrator.on_push(&self.particles, self.dt);
         self.neighbor.invalidate();
         self.structure_changed = true;
+        self.edits += 1;
         Ok(id)
     }
 
@@ -749,6 +805,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         self.integrator.on_swap_remove(i);
         self.neighbor.invalidate();
         self.structure_changed = true;
+        self.edits += 1;
         Ok(())
     }
 
@@ -905,11 +962,14 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     }
 }
 
-/// Sum of the components of `v`.
-#[inline]
-fn component_sum<V: VectorOps>(v: V) -> f64 {
-    (0..V::COMPONENTS).map(|k| v.component(k)).sum()
-}
+/// One particle's force, torque, mass and flags in the force reset of the serial loop.
+type ResetRow<'a, D> = (
+    (
+        (&'a mut <D as Dim>::Vector, &'a mut <D as Dim>::Angular),
+        &'a f64,
+    ),
+    &'a crate::particles::Flags,
+);
 
 /// Length of the lever arm of a tangential force on a particle of `radius` in a contact
 /// with `overlap`.
