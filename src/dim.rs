@@ -162,6 +162,10 @@ pub trait Dim: Copy + Clone + Debug + Default + Send + Sync + 'static + sealed::
     fn fallback_normal() -> Self::Vector;
     /// Unit vector along axis `k`.
     fn unit(k: usize) -> Self::Vector;
+    /// The part of `v` perpendicular to the unit `normal`: `v - (v . n) n`. In 2D it is
+    /// computed as `t (v . t)` on the tangent `t = perp(normal)` (the same vector, fewer
+    /// operations).
+    fn tangential_part(v: Self::Vector, normal: Self::Vector) -> Self::Vector;
     /// Viscous friction capped by Coulomb: `-slip min(m_gamma, cap / |slip|)` (force), for
     /// a slip velocity `slip` perpendicular to the unit contact `normal`, a viscous
     /// coefficient `m_gamma` (mass / time, `m_eff gamma_T` in Eq. 5) and the Coulomb cap
@@ -238,6 +242,11 @@ impl Dim for D2 {
         }
     }
     #[inline]
+    fn tangential_part(v: DVec2, normal: DVec2) -> DVec2 {
+        let t = normal.perp();
+        t * v.dot(t)
+    }
+    #[inline]
     fn capped_viscous(slip: DVec2, normal: DVec2, m_gamma: f64, cap: f64) -> DVec2 {
         let t = normal.perp();
         t * -clamp_keep_nan(m_gamma * slip.dot(t), cap)
@@ -291,6 +300,10 @@ impl Dim for D3 {
             1 => DVec3::Y,
             _ => DVec3::Z,
         }
+    }
+    #[inline]
+    fn tangential_part(v: DVec3, normal: DVec3) -> DVec3 {
+        v - normal * v.dot(normal)
     }
     #[inline]
     fn capped_viscous(slip: DVec3, _normal: DVec3, m_gamma: f64, cap: f64) -> DVec3 {
@@ -351,6 +364,19 @@ mod tests {
         assert!((f.length() - 0.5).abs() < 1e-15 && f.dot(t2) < 0.0);
         assert!(D2::capped_viscous(t2 * f64::NAN, n2, 2.0, 0.5).x.is_nan());
         assert!(D2::capped_viscous(t2 * 0.3, n2, f64::NAN, 0.5).x.is_nan());
+    }
+
+    #[test]
+    fn tangential_part_removes_the_normal_component() {
+        let n2 = DVec2::new(0.6, 0.8);
+        let v2 = DVec2::new(1.5, -0.25);
+        let want2 = v2 - n2 * v2.dot(n2);
+        assert!((D2::tangential_part(v2, n2) - want2).length() < 1e-15);
+        assert!(D2::tangential_part(n2 * 3.0, n2).length() < 1e-15);
+        let n3 = DVec3::new(0.0, 0.6, 0.8);
+        let v3 = DVec3::new(0.3, 1.5, -0.25);
+        let want3 = v3 - n3 * v3.dot(n3);
+        assert!((D3::tangential_part(v3, n3) - want3).length() < 1e-15);
     }
 
     #[test]

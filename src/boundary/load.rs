@@ -17,7 +17,7 @@
 //! any history.
 
 use crate::breakage::Breakage;
-use crate::contact::{wall_geometry, ContactLaw, LeverArm};
+use crate::contact::{wall_geometry, ContactLaw};
 use crate::dim::{Dim, VectorOps};
 use crate::integrate::Integrator;
 use crate::sim::Simulation;
@@ -141,10 +141,7 @@ pub fn wall_load<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>>(
         let on_particle = g.normal * f.normal + f.tangential;
         // The reaction acts where the particle's tangential force acts (its lever arm), so
         // that particle plus wall conserve angular momentum with either lever arm.
-        let lever = match sim.lever_arm() {
-            LeverArm::Radius => p.radius[i],
-            LeverArm::ContactPoint => p.radius[i] - 0.5 * g.overlap,
-        };
+        let lever = sim.lever_arm().length(p.radius[i], g.overlap);
         let point = p.pos[i] - g.normal * lever;
         load.force -= on_particle;
         load.torque -= D::cross(point - centre, on_particle);

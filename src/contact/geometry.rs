@@ -14,6 +14,21 @@ pub enum LeverArm {
     ContactPoint,
 }
 
+impl LeverArm {
+    /// Length of the lever arm of a particle of `radius` in a contact with `overlap`
+    /// (length): `R_i` or `R_i - xi / 2`, computed as `R_i - k xi` with `k` 0 or 1/2 so
+    /// that the force loop has no branch on the choice.
+    #[inline]
+    #[must_use]
+    pub fn length(self, radius: f64, overlap: f64) -> f64 {
+        let k = match self {
+            Self::Radius => 0.0,
+            Self::ContactPoint => 0.5,
+        };
+        radius - k * overlap
+    }
+}
+
 /// Geometry of a contact between particle `i` and partner `j` (a particle or a wall).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactGeometry<D: Dim> {
@@ -111,7 +126,7 @@ pub(crate) fn touching_geometry<D: Dim>(
     let vij = vi - vj;
     let vs = vij - D::spin_cross(wi * ri + wj * rj, normal);
     let vn = vij.dot(normal);
-    let slip = vs - normal * vs.dot(normal);
+    let slip = D::tangential_part(vs, normal);
     ContactGeometry {
         normal,
         overlap: rsum - dist,
@@ -145,7 +160,7 @@ pub fn wall_geometry<D: Dim>(
         normal,
         overlap,
         normal_velocity: vn,
-        slip: vs - normal * vs.dot(normal),
+        slip: D::tangential_part(vs, normal),
         m_eff: mass_i,
         radius_i: ri,
         radius_j: f64::INFINITY,

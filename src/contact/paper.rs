@@ -23,10 +23,16 @@ impl NormalMode {
     /// [`NormalMode::Literal`], `max(f_n, 0)` for [`NormalMode::Clamped`].
     #[inline]
     pub(super) fn apply(self, f_n: f64) -> f64 {
-        if self == Self::Clamped && f_n < 0.0 {
-            0.0
-        } else {
-            f_n
+        match self {
+            Self::Literal => f_n,
+            // NaN stays NaN (the comparison is false).
+            Self::Clamped => {
+                if f_n < 0.0 {
+                    0.0
+                } else {
+                    f_n
+                }
+            }
         }
     }
 

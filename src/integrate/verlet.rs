@@ -94,27 +94,25 @@ fn predict_rows<D: Dim>(
     dt: f64,
 ) {
     let h2 = 0.5 * dt;
-    let rows = x
-        .iter_mut()
-        .zip(v)
-        .zip(w)
-        .zip(f.iter().zip(t))
-        .zip(im.iter().zip(ii))
-        .zip(flags)
-        .zip(hv.iter_mut().zip(hw));
-    for ((((((x, v), w), (f, t)), (im, ii)), flags), (hv, hw)) in rows {
-        if flags.is_driven() {
+    // Indexed rather than zipped: one induction variable for the ten columns instead of
+    // ten pointers (measured: fewer instructions per particle); the slices are cut to one
+    // length first so that the bounds checks fold away.
+    let n = x.len();
+    let (v, w, f, t) = (&mut v[..n], &mut w[..n], &f[..n], &t[..n]);
+    let (im, ii, flags, hv, hw) = (&im[..n], &ii[..n], &flags[..n], &mut hv[..n], &mut hw[..n]);
+    for k in 0..n {
+        if flags[k].is_driven() {
             continue;
         }
-        let a = *f * *im;
-        let vh = *v + a * h2;
-        *x += vh * dt;
-        *v = vh + a * h2;
-        *hv = vh;
-        let alpha = *t * *ii;
-        let wh = *w + alpha * h2;
-        *w = wh + alpha * h2;
-        *hw = wh;
+        let a = f[k] * im[k];
+        let vh = v[k] + a * h2;
+        x[k] += vh * dt;
+        v[k] = vh + a * h2;
+        hv[k] = vh;
+        let alpha = t[k] * ii[k];
+        let wh = w[k] + alpha * h2;
+        w[k] = wh + alpha * h2;
+        hw[k] = wh;
     }
 }
 
@@ -133,22 +131,18 @@ fn correct_rows<D: Dim>(
     dt: f64,
 ) -> f64 {
     let h2 = 0.5 * dt;
-    let rows = v
-        .iter_mut()
-        .zip(w)
-        .zip(f.iter().zip(t))
-        .zip(im.iter().zip(ii))
-        .zip(flags)
-        .zip(hv.iter().zip(hw));
+    let n = v.len();
+    let (w, f, t) = (&mut w[..n], &f[..n], &t[..n]);
+    let (im, ii, flags, hv, hw) = (&im[..n], &ii[..n], &flags[..n], &hv[..n], &hw[..n]);
     // Sum of the new velocities and spins: finite when all are (see `correct_and_check`).
     let mut sum = 0.0;
-    for (((((v, w), (f, t)), (im, ii)), flags), (hv, hw)) in rows {
-        if flags.is_driven() {
+    for k in 0..n {
+        if flags[k].is_driven() {
             continue;
         }
-        *v = *hv + *f * (*im * h2);
-        *w = *hw + *t * (*ii * h2);
-        sum += v.component_sum() + w.component_sum();
+        v[k] = hv[k] + f[k] * (im[k] * h2);
+        w[k] = hw[k] + t[k] * (ii[k] * h2);
+        sum += v[k].component_sum() + w[k].component_sum();
     }
     sum
 }

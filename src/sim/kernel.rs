@@ -1,6 +1,5 @@
 //! The per-pair force kernel shared by the serial and the parallel force loops.
 
-use super::lever_length;
 use crate::breakage::Breakage;
 use crate::contact::{touching_geometry, ContactLaw, LeverArm};
 use crate::dim::{Dim, VectorOps};
@@ -84,12 +83,14 @@ pub(super) fn pair<D: Dim, L: ContactLaw<D>, B: Breakage<D>>(
     ctx.breakage.modify_force(&mut e.state, &g, &mut f);
     e.touching = true;
     e.normal_force = f.normal;
-    let deep = g.overlap > ri.min(rj) && !ctx.breakage.allows_deep_overlap(&e.state);
+    // Radii are positive and finite (validated), so a plain comparison picks the smaller.
+    let smaller = if ri < rj { ri } else { rj };
+    let deep = g.overlap > smaller && !ctx.breakage.allows_deep_overlap(&e.state);
     let nxt = D::cross(g.normal, f.tangential);
     Some(PairForce {
         force: g.normal * f.normal + f.tangential,
-        torque_i: -(nxt * lever_length(ctx.lever_arm, g.radius_i, g.overlap)),
-        torque_j: -(nxt * lever_length(ctx.lever_arm, g.radius_j, g.overlap)),
+        torque_i: -(nxt * ctx.lever_arm.length(g.radius_i, g.overlap)),
+        torque_j: -(nxt * ctx.lever_arm.length(g.radius_j, g.overlap)),
         overlap: g.overlap,
         deep,
     })

@@ -668,8 +668,8 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 let mut f: ContactForce<D> = self.law.force(&g, &mut history);
                 self.breakage.modify_force(&mut state, &g, &mut f);
                 p.force[i] += g.normal * f.normal + f.tangential;
-                p.torque[i] -= D::cross(g.normal, f.tangential)
-                    * lever_length(self.lever_arm, g.radius_i, g.overlap);
+                p.torque[i] -=
+                    D::cross(g.normal, f.tangential) * self.lever_arm.length(g.radius_i, g.overlap);
                 self.wall_contacts.push(WallContact {
                     particle: i as u32,
                     wall: w as u32,
@@ -970,16 +970,6 @@ type ResetRow<'a, D> = (
     ),
     &'a crate::particles::Flags,
 );
-
-/// Length of the lever arm of a tangential force on a particle of `radius` in a contact
-/// with `overlap`.
-#[inline]
-fn lever_length(lever: LeverArm, radius: f64, overlap: f64) -> f64 {
-    match lever {
-        LeverArm::Radius => radius,
-        LeverArm::ContactPoint => radius - 0.5 * overlap,
-    }
-}
 
 #[allow(dead_code)]
 fn assert_send_sync() {
