@@ -9,9 +9,13 @@
 //! Pairs are stored with the lower [`ParticleId`] as `i`, so a pair keeps
 //! its orientation across rebuilds, and per-pair state (law history, breakage state) of
 //! touching pairs is carried over by id. Pairs of two driven particles are never listed.
+//! Within blocks of 1024 pairs, the pairs touching at the rebuild come first.
 
 use crate::dim::{Dim, VectorOps};
 use crate::particles::{ParticleId, Particles};
+
+/// Pairs per block of the touching-first order of [`NeighborList::rebuild`].
+const PARTITION_BLOCK: usize = 1024;
 
 /// One listed pair with its per-contact state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,6 +50,7 @@ pub struct NeighborList<D: Dim, H, S> {
     /// Particle ids at the last rebuild: the dense indices stored in `pairs` refer to them.
     stale_ids: Vec<ParticleId>,
     pending: Vec<(u64, H, S)>,
+    spare: Vec<PairEntry<H, S>>,
     grid: Grid,
 }
 
@@ -70,6 +75,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
             carry: Vec::new(),
             stale_ids: Vec::new(),
             pending: Vec::new(),
+            spare: Vec::new(),
             grid: Grid::default(),
         }
     }
@@ -96,7 +102,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
     #[must_use]
     pub fn heap_bytes(&self) -> usize {
         use std::mem::size_of;
-        self.pairs.capacity() * size_of::<PairEntry<H, S>>()
+        (self.pairs.capacity() + self.spare.capacity()) * size_of::<PairEntry<H, S>>()
             + self.reference.capacity() * size_of::<D::Vector>()
             + (self.cell_of.capacity() + self.cell_start.capacity() + self.cell_items.capacity())
                 * size_of::<u32>()
@@ -182,6 +188,19 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
                     e.touching = true;
                 }
             }
+        }
+        // In every block of PARTITION_BLOCK pairs, touching pairs first, then the others,
+        // each in cell order: the force loop's overlap test then follows long runs of
+        // equal outcomes, which a branch predictor learns, instead of a random mix of
+        // about two touching pairs in three (measured: up to 19 % more particle-steps per
+        // second, docs/performance.md). Blocks keep the two runs over nearby particles.
+        for chunk in self.pairs.chunks_mut(PARTITION_BLOCK) {
+            self.spare.clear();
+            self.spare
+                .extend(chunk.iter().filter(|e| e.touching).copied());
+            self.spare
+                .extend(chunk.iter().filter(|e| !e.touching).copied());
+            chunk.copy_from_slice(&self.spare);
         }
         self.stale_ids.clone_from(&p.id);
     }

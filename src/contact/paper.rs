@@ -23,16 +23,16 @@ impl NormalMode {
     /// [`NormalMode::Literal`], `max(f_n, 0)` for [`NormalMode::Clamped`].
     #[inline]
     pub(super) fn apply(self, f_n: f64) -> f64 {
-        match self {
-            Self::Literal => f_n,
-            // NaN stays NaN (the comparison is false).
-            Self::Clamped => {
-                if f_n < 0.0 {
-                    0.0
-                } else {
-                    f_n
-                }
-            }
+        // One comparison against a floor of -inf or 0 (a single `maxsd`); NaN stays NaN
+        // (the comparison is false).
+        let floor = match self {
+            Self::Literal => f64::NEG_INFINITY,
+            Self::Clamped => 0.0,
+        };
+        if f_n < floor {
+            floor
+        } else {
+            f_n
         }
     }
 

@@ -598,8 +598,8 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         for e in self.neighbor.pairs_mut() {
             if let Some(out) = kernel::pair(e, &cols, &ctx) {
                 let (i, j) = (e.i as usize, e.j as usize);
-                if out.deep && deep.is_none() {
-                    deep = Some((i, j, out.overlap));
+                if out.deep {
+                    note_first(&mut deep, (i, j, out.overlap));
                 }
                 force[i] += out.force;
                 force[j] -= out.force;
@@ -959,6 +959,15 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
             flags: p.flags.clone(),
             contacts,
         }
+    }
+}
+
+/// Keeps the first of a rare event (a deep overlap) out of the force loop's hot path.
+#[cold]
+#[inline(never)]
+fn note_first<T>(first: &mut Option<T>, event: T) {
+    if first.is_none() {
+        *first = Some(event);
     }
 }
 
