@@ -158,7 +158,11 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         // Remember the state of pairs in contact, keyed by ids (the dense indices in the old
         // list may be stale after removals, so translate through the stored ids).
         self.carry.clear();
-        for e in &self.pairs {
+        // Without per-pair state (zero-sized history and model state, as for the paper's
+        // law without breakage) there is nothing to carry: `touching` is set from the
+        // geometry below.
+        let stateless = std::mem::size_of::<H>() == 0 && std::mem::size_of::<S>() == 0;
+        for e in self.pairs.iter().filter(|_| !stateless) {
             if e.touching || e.history != H::default() || e.state != S::default() {
                 if let (Some(a), Some(b)) = (self.stale_id(e.i), self.stale_id(e.j)) {
                     self.carry.push((pair_key(a, b), e.history, e.state));
@@ -343,8 +347,10 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         if p.flags[a].is_driven() && p.flags[b].is_driven() {
             return;
         }
-        let reach = p.radius[a] + p.radius[b] + self.skin;
-        if (p.pos[a] - p.pos[b]).length_squared() < reach * reach {
+        let rsum = p.radius[a] + p.radius[b];
+        let reach = rsum + self.skin;
+        let d2 = (p.pos[a] - p.pos[b]).length_squared();
+        if d2 < reach * reach {
             let (i, j) = if p.id[a] < p.id[b] { (a, b) } else { (b, a) };
             self.pairs.push(PairEntry {
                 i: i as u32,
@@ -352,7 +358,9 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
                 history: H::default(),
                 state: S::default(),
                 normal_force: 0.0,
-                touching: false,
+                // Overlapping now: the next evaluation sets the flag for good; it orders
+                // the list (touching first) and carried pairs keep their state.
+                touching: d2 < rsum * rsum,
             });
         }
     }
