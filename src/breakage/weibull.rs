@@ -102,7 +102,7 @@ impl Weibull {
             return 0.0;
         }
         let (a, b) = self.exponents::<D>();
-        self.c * radius.powf(a) * force.powf(b)
+        self.c * power(radius, a) * power(force, b)
     }
 
     /// Fracture probability `P(R, F) = 1 - exp(-S(R, F))` (Eq. 11 / 14 / 15).
@@ -124,7 +124,10 @@ impl Weibull {
         if force <= peak {
             return 0.0;
         }
-        let ds = self.risk::<D>(radius, force) - self.risk::<D>(radius, peak.max(0.0));
+        // S(F) - S(F_peak) = c R^a (F^b - F_peak^b), with S = 0 for F_peak <= 0.
+        let (a, b) = self.exponents::<D>();
+        let below = if peak > 0.0 { power(peak, b) } else { 0.0 };
+        let ds = self.c * power(radius, a) * (power(force, b) - below);
         -(-ds).exp_m1()
     }
 
@@ -171,6 +174,18 @@ impl Default for Weibull {
     }
 }
 
+/// `x^e`, by repeated multiplication for the integer exponents of the common cases (the
+/// paper's 2D `z = 2` gives `R^-3 F^4`): several times cheaper than `powf`, which the
+/// breakage model would otherwise call for every rising contact force at every step.
+#[inline]
+fn power(x: f64, e: f64) -> f64 {
+    if e == e.trunc() && e.abs() <= 16.0 {
+        x.powi(e as i32)
+    } else {
+        x.powf(e)
+    }
+}
+
 /// Exponents `(a, b)` of `S = c R^a F^b` for dimension `n` (2 or 3) and Weibull exponent `z`.
 #[must_use]
 pub fn exponents(n: usize, z: f64) -> (f64, f64) {
@@ -185,6 +200,23 @@ pub fn exponents(n: usize, z: f64) -> (f64, f64) {
 mod tests {
     use super::*;
     use crate::dim::{D2, D3};
+
+    #[test]
+    fn integer_and_fractional_powers_agree_with_powf() {
+        for (x, e) in [
+            (0.07, -3.0),
+            (3000.0, 4.0),
+            (2.5, 0.0),
+            (0.3, 10.0 / 3.0),
+            (7.0, -1.5),
+        ] {
+            let want: f64 = f64::powf(x, e);
+            assert!(
+                (power(x, e) - want).abs() <= 4.0 * f64::EPSILON * want,
+                "{x}^{e}"
+            );
+        }
+    }
 
     #[test]
     fn paper_form_is_eq15() {

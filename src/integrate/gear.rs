@@ -223,20 +223,14 @@ fn predict_dof<V: VectorOps>(r0: &mut V, r1: &mut V, r: &mut [V; 4]) {
 #[inline]
 fn flush_tiny<V: VectorOps>(r: &mut [V; 4]) {
     const TINY: f64 = 1e-150;
+    // Branch-free: every component is rewritten (a select per component).
     for rk in r.iter_mut() {
         let mut c = [0.0; 3];
-        let mut any = false;
         for (k, ck) in c.iter_mut().enumerate().take(V::COMPONENTS) {
             let x = rk.component(k);
-            if x != 0.0 && x.abs() < TINY {
-                any = true;
-            } else {
-                *ck = x;
-            }
+            *ck = if x.abs() < TINY { 0.0 } else { x };
         }
-        if any {
-            *rk = V::from_components(&c);
-        }
+        *rk = V::from_components(&c);
     }
 }
 
