@@ -105,7 +105,7 @@ pub fn group_load<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>>(
 
 /// Load the grains put on analytic wall `wall` (index into [`Simulation::walls`]), torque
 /// about `centre`, from the current wall contacts. Each contact's reaction acts on the wall
-/// at `x_i - n a_i`, with `a_i` the particle's lever arm ([`LeverArm`]), so that particle and
+/// at `x_i - n a_i`, with `a_i` the particle's lever arm ([`crate::contact::LeverArm`]), so that particle and
 /// wall together conserve angular momentum; the drawn power is `F_i . v_s` with `v_s` the
 /// wall's surface velocity at the contact. `None` for an unknown wall.
 #[must_use]

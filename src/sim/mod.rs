@@ -5,13 +5,16 @@
 //! 1. **predict**: the integrator advances free particles to `t + dt` from the forces of `t`;
 //! 2. **drive**: driven groups are placed by their motion law at `t + dt`;
 //! 3. **broad phase**: the Verlet list is rebuilt if some particle moved more than half the
-//!    skin (or the scene was edited);
+//!    skin (or the scene was edited); the serial loop tests the displacements in the same
+//!    pass that resets the forces to gravity;
 //! 4. **forces**: gravity, then for every listed pair the narrow phase (overlap, normal,
 //!    slip), the contact law and the breakage model's force hook, applied as action and
 //!    reaction with torques on both partners; then analytic walls;
-//! 5. **correct**: the integrator completes the step with the new forces;
+//! 5. **correct**: the integrator completes the step with the new forces and reports whether
+//!    the state stayed finite ([`Integrator::correct_and_check`]);
 //! 6. **breakage**: the breakage model decides fractures and edits the scene;
-//! 7. **check**: any non-finite state stops the run with [`StepError::NonFinite`].
+//! 7. **check**: any non-finite state stops the run with [`StepError::NonFinite`] (all
+//!    particles are scanned again when step 6 inserted or removed any).
 //!
 //! The simulation owns all state; its only other fields are reusable scratch buffers.
 
