@@ -9,13 +9,19 @@
 //! Pairs are stored with the lower [`ParticleId`] as `i`, so a pair keeps
 //! its orientation across rebuilds, and per-pair state (law history, breakage state) of
 //! touching pairs is carried over by id. Pairs of two driven particles are never listed.
-//! Within blocks of 1024 pairs, the pairs touching at the rebuild come first.
+//! The list is grouped by the owner chunk of `i` (4096 dense indices per chunk), and within
+//! blocks of 1024 pairs of a group the pairs touching at the rebuild come first.
 
 use crate::dim::{Dim, VectorOps};
 use crate::particles::{ParticleId, Particles};
 
 /// Pairs per block of the touching-first order of [`NeighborList::rebuild`].
 const PARTITION_BLOCK: usize = 1024;
+
+/// Particles per owner chunk: the force loop's unit of work. The pair list is grouped by the
+/// chunk of each pair's `i` (dense index / `OWNER_CHUNK`); fixed, so that the order of the
+/// list, and with it every force sum, does not depend on the number of threads.
+pub(crate) const OWNER_CHUNK: usize = 4096;
 
 /// One listed pair with its per-contact state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,6 +57,8 @@ pub struct NeighborList<D: Dim, H, S> {
     stale_ids: Vec<ParticleId>,
     pending: Vec<(u64, H, S)>,
     spare: Vec<PairEntry<H, S>>,
+    /// Bucket offsets: group `g`'s same-chunk pairs, then its cross pairs (see `groups`).
+    group_start: Vec<u32>,
     grid: Grid,
 }
 
@@ -76,6 +84,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
             stale_ids: Vec::new(),
             pending: Vec::new(),
             spare: Vec::new(),
+            group_start: Vec::new(),
             grid: Grid::default(),
         }
     }
@@ -93,6 +102,19 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
     pub fn pairs_mut(&mut self) -> &mut [PairEntry<H, S>] {
         &mut self.pairs
     }
+    /// Offsets of the owner-chunk groups of the pair list (see `OWNER_CHUNK`): group `g`'s
+    /// pairs with `j` in the same chunk are `pairs()[groups()[2 g]..groups()[2 g + 1]]`, its
+    /// cross pairs `pairs()[groups()[2 g + 1]..groups()[2 g + 2]]`.
+    #[must_use]
+    #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+    pub(crate) fn groups(&self) -> &[u32] {
+        &self.group_start
+    }
+    /// The pairs and the group offsets (mutable pairs: state only).
+    #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+    pub(crate) fn pairs_and_groups_mut(&mut self) -> (&mut [PairEntry<H, S>], &[u32]) {
+        (&mut self.pairs, &self.group_start)
+    }
     /// Number of rebuilds so far.
     #[must_use]
     pub fn rebuilds(&self) -> u64 {
@@ -108,6 +130,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
                 * size_of::<u32>()
             + (self.carry.capacity() + self.pending.capacity()) * size_of::<(u64, H, S)>()
             + self.stale_ids.capacity() * size_of::<ParticleId>()
+            + self.group_start.capacity() * size_of::<u32>()
     }
     /// Forces a rebuild at the next [`Self::update`] (after insertions and removals).
     pub fn invalidate(&mut self) {
@@ -179,6 +202,8 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         let n = p.len();
         if n == 0 {
             self.stale_ids.clear();
+            self.group_start.clear();
+            self.group_start.push(0);
             return;
         }
         self.build_grid(p);
@@ -193,18 +218,46 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
                 }
             }
         }
-        // In every block of PARTITION_BLOCK pairs, touching pairs first, then the others,
-        // each in cell order: the force loop's overlap test then follows long runs of
-        // equal outcomes, which a branch predictor learns, instead of a random mix of
-        // about two touching pairs in three (measured: up to 19 % more particle-steps per
-        // second, docs/performance.md). Blocks keep the two runs over nearby particles.
-        for chunk in self.pairs.chunks_mut(PARTITION_BLOCK) {
-            self.spare.clear();
-            self.spare
-                .extend(chunk.iter().filter(|e| e.touching).copied());
-            self.spare
-                .extend(chunk.iter().filter(|e| !e.touching).copied());
-            chunk.copy_from_slice(&self.spare);
+        // Group the pairs by the owner chunk of `i` (stable: cell order within a group), the
+        // unit of work of the force loop (`crate::sim`), each group's pairs whose `j` is in
+        // the same chunk first, then its cross pairs. Then, in every block of
+        // PARTITION_BLOCK pairs of each part, touching pairs first, then the others, each in
+        // cell order: the force loop's overlap test then follows long runs of equal
+        // outcomes, which a branch predictor learns, instead of a random mix of about two
+        // touching pairs in three (measured: up to 19 % more particle-steps per second,
+        // docs/performance.md). Blocks keep the two runs over nearby particles.
+        let buckets = 2 * n.div_ceil(OWNER_CHUNK);
+        let bucket = |e: &PairEntry<H, S>| {
+            let g = e.i as usize / OWNER_CHUNK;
+            2 * g + usize::from(e.j as usize / OWNER_CHUNK != g)
+        };
+        self.group_start.clear();
+        self.group_start.resize(buckets + 1, 0);
+        for e in &self.pairs {
+            self.group_start[bucket(e) + 1] += 1;
+        }
+        for k in 0..buckets {
+            self.group_start[k + 1] += self.group_start[k];
+        }
+        self.spare.clear();
+        self.spare.extend_from_slice(&self.pairs);
+        let mut fill: Vec<u32> = self.group_start[..buckets].to_vec();
+        for e in &self.spare {
+            let slot = &mut fill[bucket(e)];
+            self.pairs[*slot as usize] = *e;
+            *slot += 1;
+        }
+        for k in 0..buckets {
+            let part =
+                &mut self.pairs[self.group_start[k] as usize..self.group_start[k + 1] as usize];
+            for chunk in part.chunks_mut(PARTITION_BLOCK) {
+                self.spare.clear();
+                self.spare
+                    .extend(chunk.iter().filter(|e| e.touching).copied());
+                self.spare
+                    .extend(chunk.iter().filter(|e| !e.touching).copied());
+                chunk.copy_from_slice(&self.spare);
+            }
         }
         self.stale_ids.clone_from(&p.id);
     }

@@ -1,8 +1,8 @@
 //! The `parallel` feature gives bit-identical results for 1, 2 and 4 threads: the full
 //! state (positions, velocities, spins, forces, torques, pair-list state) after a few
-//! hundred steps of a drum bed large enough to be split into many chunks. With one thread
-//! the simulation takes the serial one-pass force loop, so this also compares the serial
-//! loop with the two-pass parallel one.
+//! hundred steps of a drum bed large enough to be split into two owner chunks of the force
+//! loop (6000 disks plus the rim, 4096 per chunk), so cross-chunk pairs and their
+//! reactions are exercised.
 #![cfg(feature = "parallel")]
 
 #[path = "../examples/throughput/scenes.rs"]

@@ -336,7 +336,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
             drive_index_edits: None,
             pending_error: None,
             #[cfg(feature = "parallel")]
-            par: Default::default(),
+            owned: Default::default(),
             allow_overlap: builder_view.allow_initial_overlap,
         };
         sim.check_damping()?;

@@ -21,7 +21,7 @@
 mod builder;
 mod kernel;
 #[cfg(feature = "parallel")]
-mod parallel;
+mod owned;
 
 pub use builder::{SimulationBuilder, DEFAULT_STEPS_PER_CONTACT};
 
@@ -104,8 +104,9 @@ pub struct Simulation<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>
     drive_index: Vec<u32>,
     drive_index_edits: Option<u64>,
     pending_error: Option<StepError>,
+    /// Cross-pair slots of the parallel force loop (see `owned`).
     #[cfg(feature = "parallel")]
-    par: parallel::Scratch<D>,
+    owned: owned::Scratch<D>,
     /// Whether [`Simulation::insert`] accepts overlapping particles (from
     /// [`SimulationBuilder::allow_initial_overlap`]).
     allow_overlap: bool,
@@ -235,7 +236,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
 
     #[cfg(feature = "parallel")]
     fn parallel_heap_bytes(&self) -> usize {
-        self.par.heap_bytes()
+        self.owned.heap_bytes()
     }
     #[cfg(not(feature = "parallel"))]
     fn parallel_heap_bytes(&self) -> usize {
@@ -524,16 +525,8 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     /// Brings the pair list up to date and evaluates all forces and torques at the current
     /// state (stages 3 and 4).
     pub(crate) fn compute_forces(&mut self) {
-        // Both loops give bit-identical forces (see `parallel`): one thread takes the
-        // one-pass loop, which needs no per-pair buffer.
-        #[cfg(feature = "parallel")]
-        let deep = if rayon::current_num_threads() > 1 {
-            self.neighbor.update(&self.particles);
-            self.pair_forces_parallel()
-        } else {
-            self.pair_forces_serial()
-        };
-        #[cfg(not(feature = "parallel"))]
+        // Serial build: one pass in list order; `parallel`: owner chunks, the same bits for
+        // any number of threads (see `owned`).
         let deep = self.pair_forces_serial();
         let p = &self.particles;
         if let Some((i, j, overlap)) = deep {
@@ -589,6 +582,20 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         if moved {
             self.neighbor.rebuild(p);
         }
+        #[cfg(feature = "parallel")]
+        return self.pair_forces_owned();
+        #[cfg(not(feature = "parallel"))]
+        self.pair_forces_list_order()
+    }
+
+    /// The serial build's pair loop: one pass in list order, each contribution added to both
+    /// partners at once (5-7 % fewer instructions than the owner-chunk loop of the
+    /// `parallel` feature, whose sums are ordered differently, so the two builds agree to
+    /// rounding, not to the bit).
+    #[cfg(not(feature = "parallel"))]
+    fn pair_forces_list_order(&mut self) -> Option<(usize, usize, f64)> {
+        let p = &mut self.particles;
+        let n = p.len();
         let cols = kernel::columns!(p, n);
         let ctx = kernel::Context {
             law: &self.law,
