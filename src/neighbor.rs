@@ -239,14 +239,27 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         for k in 0..buckets {
             self.group_start[k + 1] += self.group_start[k];
         }
-        self.spare.clear();
-        self.spare.extend_from_slice(&self.pairs);
+        // Scatter into a fresh list and drop the unsorted one: no second list-sized buffer
+        // stays allocated between rebuilds.
+        let unsorted = std::mem::take(&mut self.pairs);
+        self.pairs.resize(
+            unsorted.len(),
+            PairEntry {
+                i: 0,
+                j: 0,
+                history: H::default(),
+                state: S::default(),
+                normal_force: 0.0,
+                touching: false,
+            },
+        );
         let mut fill: Vec<u32> = self.group_start[..buckets].to_vec();
-        for e in &self.spare {
+        for e in &unsorted {
             let slot = &mut fill[bucket(e)];
             self.pairs[*slot as usize] = *e;
             *slot += 1;
         }
+        drop(unsorted);
         for k in 0..buckets {
             let part =
                 &mut self.pairs[self.group_start[k] as usize..self.group_start[k + 1] as usize];
