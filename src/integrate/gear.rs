@@ -341,6 +341,11 @@ impl<D: Dim> Integrator<D> for Gear6<D> {
         GEAR6_STABILITY_OMEGA_H / omega0
     }
 
+    fn heap_bytes(&self) -> usize {
+        self.lin.capacity() * std::mem::size_of::<[D::Vector; 4]>()
+            + self.ang.capacity() * std::mem::size_of::<[D::Angular; 4]>()
+    }
+
     fn damping_limit(&self, rate: f64) -> f64 {
         GEAR6_DAMPING_H_RATE / rate
     }
@@ -377,6 +382,25 @@ pub const GEAR6_DAMPING_H_RATE: f64 = 0.15;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The scaled derivatives r_2..r_5 and q_2..q_5 are counted: 4 x 16 + 4 x 8 = 96 bytes
+    /// per disk.
+    #[test]
+    fn heap_bytes_counts_the_derivatives() {
+        use crate::dim::D2;
+        use crate::particles::ParticleSpec;
+        let mut p = Particles::<D2>::default();
+        for k in 0..100 {
+            p.push(
+                &ParticleSpec::new(glam::DVec2::new(f64::from(k), 0.0), 0.1),
+                1.0,
+            );
+        }
+        let mut g = Gear6::<D2>::new();
+        g.setup(&p, 1e-5);
+        let bytes = <Gear6<D2> as Integrator<D2>>::heap_bytes(&g);
+        assert!((9600..2 * 9600).contains(&bytes), "{bytes}");
+    }
 
     #[test]
     fn higher_derivatives_never_go_subnormal() {
