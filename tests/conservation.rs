@@ -80,6 +80,46 @@ fn closed_cloud<D: Dim, L: ContactLaw<D>, I: Integrator<D>>(
     (contacts, dp, dl)
 }
 
+/// 5000 bodies span two owner chunks of the force loop (4096 dense indices each, see
+/// `src/sim/owned.rs`): pairs across the chunk boundary get their reaction in a second pass
+/// (parallel build). Momentum and angular momentum (contact-point lever arm) are kept to
+/// rounding, with a memoryless and a history law, so no reaction is lost or doubled.
+#[test]
+fn momentum_is_exact_across_owner_chunks() {
+    fn check<L: ContactLaw<D2>>(law: L) {
+        let mut sim = Simulation::<D2, _, _>::builder(law, VelocityVerlet::new())
+            .particles(cloud::<D2>(5000, 11))
+            .lever_arm(LeverArm::ContactPoint)
+            .build()
+            .unwrap();
+        let p0 = sim.particles().momentum();
+        let l0 = sim.particles().angular_momentum();
+        let ps = momentum_scale(sim.particles());
+        let ls = angular_scale(sim.particles());
+        let mut across = 0usize;
+        let steps = (0.02 / sim.dt()).ceil() as u64;
+        for _ in 0..steps {
+            sim.step().unwrap();
+            across += sim
+                .neighbor_list()
+                .pairs()
+                .iter()
+                .filter(|e| e.touching && e.i / 4096 != e.j / 4096)
+                .count();
+        }
+        let dp = (sim.particles().momentum() - p0).length() / ps;
+        let dl = (sim.particles().angular_momentum() - l0).length() / ls;
+        assert!(
+            across > 1000,
+            "too few contacts across the chunks: {across}"
+        );
+        assert!(dp < 1e-14, "relative momentum error {dp:.2e}");
+        assert!(dl < 1e-13, "relative angular momentum error {dl:.2e}");
+    }
+    check(PaperLaw::default());
+    check(CundallStrack::default());
+}
+
 #[test]
 fn momentum_is_exact_in_a_closed_cloud() {
     macro_rules! check {

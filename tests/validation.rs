@@ -382,16 +382,21 @@ impl<D: Dim> ContactLaw<D> for Poisoned {
     }
 }
 
-#[test]
-fn a_run_that_turns_non_finite_names_the_particle() {
-    let mut sim = Simulation::<D2, _, _>::builder(Poisoned, Gear6::new())
+/// Disk 1 falls onto disk 2 at 10 cm/s under the poisoned law (disk 0 is a bystander).
+fn poisoned_collision<I: Integrator<D2>>(integrator: I) -> Simulation<D2, Poisoned, I> {
+    Simulation::<D2, _, _>::builder(Poisoned, integrator)
         .particle(ParticleSpec::new(DVec2::new(5.0, 0.0), 0.1))
         .particle(
             ParticleSpec::new(DVec2::new(0.0, 0.2001), 0.1).with_velocity(DVec2::new(0.0, -10.0)),
         )
         .particle(ParticleSpec::new(DVec2::ZERO, 0.1))
         .build()
-        .unwrap();
+        .unwrap()
+}
+
+#[test]
+fn a_run_that_turns_non_finite_names_the_particle() {
+    let mut sim = poisoned_collision(Gear6::new());
     let err = sim.run_for(1e-3).unwrap_err();
     match &err {
         StepError::NonFinite {
@@ -418,14 +423,7 @@ fn a_run_that_turns_non_finite_names_the_particle() {
 /// check in the correction loop did not let a step pass) and that it names a colliding disk.
 fn stops_at_the_poisoned_step<I: Integrator<D2>>(integrator: I) {
     let name = integrator.name();
-    let mut sim = Simulation::<D2, _, _>::builder(Poisoned, integrator)
-        .particle(ParticleSpec::new(DVec2::new(5.0, 0.0), 0.1))
-        .particle(
-            ParticleSpec::new(DVec2::new(0.0, 0.2001), 0.1).with_velocity(DVec2::new(0.0, -10.0)),
-        )
-        .particle(ParticleSpec::new(DVec2::ZERO, 0.1))
-        .build()
-        .unwrap();
+    let mut sim = poisoned_collision(integrator);
     for _ in 0..100_000 {
         assert!(
             sim.particles().all_finite(),
