@@ -4,7 +4,6 @@
 //! the paper says 3D needs". The paper (end of section 2) cites Brilliantov, Spahn, Hertzsch
 //! & Pöschel, Phys. Rev. E 53, 5382 (1996) for that damping.
 
-use super::paper::viscous_coulomb;
 use super::{ContactForce, ContactGeometry, ContactLaw, ContactTimescale, NormalMode};
 use crate::dim::Dim;
 use crate::error::{non_negative, positive, ConfigError};
@@ -277,7 +276,7 @@ impl<D: Dim> ContactLaw<D> for Hertz {
     fn force(&self, g: &ContactGeometry<D>, _h: &mut ()) -> ContactForce<D> {
         let r_eff = Self::effective_radius(g.radius_i, g.radius_j);
         let f_n = self.normal_force(g.overlap, g.normal_velocity, r_eff);
-        let ft = viscous_coulomb::<D>(
+        let ft = D::capped_viscous(
             g.slip,
             g.normal,
             g.m_eff * self.gamma_t,

@@ -1,6 +1,5 @@
 //! The 2D Hertz law of the paper's Eq. 8, implicit in the force ([`HertzDisk`]).
 
-use super::paper::viscous_coulomb;
 use super::{ContactForce, ContactGeometry, ContactLaw, ContactTimescale, NormalMode};
 use crate::dim::Dim;
 use crate::error::{non_negative, positive, ConfigError};
@@ -268,7 +267,7 @@ impl<D: Dim> ContactLaw<D> for HertzDisk {
         let f_n = self
             .normal_mode
             .apply(self.elastic_force(g.overlap, s) - g.m_eff * self.gamma_n * g.normal_velocity);
-        let ft = viscous_coulomb::<D>(
+        let ft = D::capped_viscous(
             g.slip,
             g.normal,
             g.m_eff * self.gamma_t,

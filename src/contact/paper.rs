@@ -124,18 +124,6 @@ impl PaperLaw {
     }
 }
 
-/// Viscous tangential force capped by Coulomb: `-v_t min(m gamma_t, mu |F_N| / |v_t|)`
-/// (Eq. 5), for the slip `v_t` of a contact with unit `normal` (see [`Dim::capped_viscous`]).
-#[inline]
-pub(super) fn viscous_coulomb<D: Dim>(
-    slip: D::Vector,
-    normal: D::Vector,
-    m_gamma_t: f64,
-    cap: f64,
-) -> D::Vector {
-    D::capped_viscous(slip, normal, m_gamma_t, cap)
-}
-
 impl<D: Dim> ContactLaw<D> for PaperLaw {
     type History = ();
 
@@ -144,7 +132,7 @@ impl<D: Dim> ContactLaw<D> for PaperLaw {
         let f_n = self
             .normal_mode
             .apply(self.stiffness * g.overlap - g.m_eff * self.gamma_n * g.normal_velocity);
-        let ft = viscous_coulomb::<D>(
+        let ft = D::capped_viscous(
             g.slip,
             g.normal,
             g.m_eff * self.gamma_t,
