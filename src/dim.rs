@@ -127,14 +127,31 @@ impl VectorOps for DVec3 {
     }
 }
 
+/// `serde::Serialize + serde::de::DeserializeOwned` with the `serde` feature, no bound
+/// without it. It bounds the vector types of the sealed [`Dim`], so that state types generic
+/// over the dimension derive serde's traits.
+#[cfg(feature = "serde")]
+pub trait MaybeSerde: serde::Serialize + serde::de::DeserializeOwned {}
+#[cfg(feature = "serde")]
+impl<T: serde::Serialize + serde::de::DeserializeOwned> MaybeSerde for T {}
+/// `serde::Serialize + serde::de::DeserializeOwned` with the `serde` feature, no bound
+/// without it. It bounds the vector types of the sealed [`Dim`], so that state types generic
+/// over the dimension derive serde's traits.
+#[cfg(not(feature = "serde"))]
+pub trait MaybeSerde {}
+#[cfg(not(feature = "serde"))]
+impl<T> MaybeSerde for T {}
+
 /// A spatial dimension. Sealed: implemented by [`D2`] and [`D3`] only.
-pub trait Dim: Copy + Clone + Debug + Default + Send + Sync + 'static + sealed::Sealed {
+pub trait Dim:
+    Copy + Clone + Debug + Default + PartialEq + Send + Sync + 'static + sealed::Sealed
+{
     /// Number of spatial dimensions (2 or 3).
     const N: usize;
     /// Position, velocity and force vector (`DVec2` or `DVec3`).
-    type Vector: VectorOps;
+    type Vector: VectorOps + MaybeSerde;
     /// Spin, torque and rotation vector (`f64` about z in 2D, `DVec3` in 3D).
-    type Angular: VectorOps;
+    type Angular: VectorOps + MaybeSerde;
     /// Moment-of-inertia factor `I / (m R^2)`: 1/2 for a disk, 2/5 for a sphere.
     const INERTIA_FACTOR: f64;
     /// Generalised cross product `a x b` (a torque from a lever arm and a force).

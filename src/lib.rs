@@ -29,6 +29,8 @@ pub mod analysis;
 pub mod assemblies;
 pub mod boundary;
 pub mod breakage;
+#[cfg(feature = "serde")]
+pub mod checkpoint;
 pub mod contact;
 pub mod dim;
 pub mod error;

@@ -25,6 +25,7 @@ pub(crate) const OWNER_CHUNK: usize = 4096;
 
 /// One listed pair with its per-contact state.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PairEntry<H, S> {
     /// Dense index of the particle with the lower id.
     pub i: u32,
@@ -42,23 +43,37 @@ pub struct PairEntry<H, S> {
 
 /// The Verlet pair list and its cell-grid scratch space.
 #[derive(Clone, Debug)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound(
+        serialize = "H: serde::Serialize, S: serde::Serialize",
+        deserialize = "H: serde::Deserialize<'de>, S: serde::Deserialize<'de>"
+    ))
+)]
 pub struct NeighborList<D: Dim, H, S> {
     skin: f64,
     pairs: Vec<PairEntry<H, S>>,
     reference: Vec<D::Vector>,
     dirty: bool,
     rebuilds: u64,
-    // scratch
+    // scratch (not part of a checkpoint: every rebuild refills it)
+    #[cfg_attr(feature = "serde", serde(skip))]
     cell_of: Vec<u32>,
+    #[cfg_attr(feature = "serde", serde(skip))]
     cell_start: Vec<u32>,
+    #[cfg_attr(feature = "serde", serde(skip))]
     cell_items: Vec<u32>,
+    #[cfg_attr(feature = "serde", serde(skip))]
     carry: Vec<(u64, H, S)>,
     /// Particle ids at the last rebuild: the dense indices stored in `pairs` refer to them.
     stale_ids: Vec<ParticleId>,
     pending: Vec<(u64, H, S)>,
+    #[cfg_attr(feature = "serde", serde(skip))]
     spare: Vec<PairEntry<H, S>>,
     /// Bucket offsets: group `g`'s same-chunk pairs, then its cross pairs (see `groups`).
     group_start: Vec<u32>,
+    #[cfg_attr(feature = "serde", serde(skip))]
     grid: Grid,
 }
 
@@ -132,6 +147,49 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
             + self.stale_ids.capacity() * size_of::<ParticleId>()
             + self.group_start.capacity() * size_of::<u32>()
     }
+    /// Checks that the stored pairs can be used with `n` particles (for a list read from a
+    /// checkpoint); names the first inconsistency.
+    #[cfg(feature = "serde")]
+    pub(crate) fn check_consistent(&self, n: usize) -> Result<(), &'static str> {
+        if !(self.skin.is_finite() && self.skin >= 0.0) {
+            return Err("pair list skin");
+        }
+        // A list that is current is used as it is (indices into the particle columns and
+        // the owner-chunk groups); a stale one only through `stale_ids`, before a rebuild.
+        let current = !self.dirty && self.reference.len() == n;
+        let bound = if current { n } else { self.stale_ids.len() };
+        if current && self.stale_ids.len() != n {
+            return Err("pair list ids of the last rebuild");
+        }
+        if self
+            .pairs
+            .iter()
+            .any(|e| e.i as usize >= bound || e.j as usize >= bound)
+        {
+            return Err("pair list index out of range");
+        }
+        if current && n > 0 {
+            let g = &self.group_start;
+            if g.len() != 2 * n.div_ceil(OWNER_CHUNK) + 1
+                || g[0] != 0
+                || g.windows(2).any(|w| w[0] > w[1])
+                || g[g.len() - 1] as usize != self.pairs.len()
+            {
+                return Err("pair list owner-chunk groups");
+            }
+            for (k, w) in g.windows(2).enumerate() {
+                let (chunk, cross) = (k / 2, k % 2 == 1);
+                if self.pairs[w[0] as usize..w[1] as usize].iter().any(|e| {
+                    e.i as usize / OWNER_CHUNK != chunk
+                        || (e.j as usize / OWNER_CHUNK != chunk) != cross
+                }) {
+                    return Err("pair list owner-chunk groups");
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Forces a rebuild at the next [`Self::update`] (after insertions and removals).
     pub fn invalidate(&mut self) {
         self.dirty = true;

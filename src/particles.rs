@@ -8,6 +8,7 @@ use crate::dim::{Dim, VectorOps};
 
 /// Stable particle identity, never reused within a simulation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ParticleId(pub u32);
 
 /// How a particle moves.
@@ -22,6 +23,7 @@ pub enum Kind {
 
 /// Per-particle flags (a small bit set).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Flags(pub u8);
 
 impl Flags {
@@ -114,6 +116,11 @@ impl<D: Dim> ParticleSpec<D> {
 /// Columns are public for read access by observers and integrators; mutate through the
 /// simulation's methods so that dependent stores stay aligned.
 #[derive(Clone, Debug, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Particles<D: Dim> {
     /// Stable ids.
     pub id: Vec<ParticleId>,
@@ -312,6 +319,38 @@ impl<D: Dim> Particles<D> {
             sum += x.component_sum() + v.component_sum() + w.component_sum() + f.component_sum();
         }
         sum.is_finite()
+    }
+
+    /// Checks that the columns have one length and that the id map agrees with them (for a
+    /// store read from a checkpoint); names the first inconsistency.
+    #[cfg(feature = "serde")]
+    pub(crate) fn check_consistent(&self) -> Result<(), &'static str> {
+        let n = self.id.len();
+        let lens = [
+            self.pos.len(),
+            self.vel.len(),
+            self.spin.len(),
+            self.force.len(),
+            self.torque.len(),
+            self.radius.len(),
+            self.mass.len(),
+            self.inv_mass.len(),
+            self.inv_inertia.len(),
+            self.material.len(),
+            self.flags.len(),
+        ];
+        if lens.iter().any(|&l| l != n) || n > u32::MAX as usize {
+            return Err("particle columns of different lengths");
+        }
+        for (i, id) in self.id.iter().enumerate() {
+            if self.index_of.get(id.0 as usize) != Some(&(i as u32)) {
+                return Err("particle id map disagrees with the id column");
+            }
+        }
+        if self.index_of.iter().filter(|&&k| k != u32::MAX).count() != n {
+            return Err("particle id map lists ids that are not in the store");
+        }
+        Ok(())
     }
 
     /// Number of free (integrated) particles.

@@ -51,6 +51,11 @@ fn z_axis<D: Dim>() -> D::Angular {
 /// # Ok::<(), grist::Error>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Cylinder<D: Dim> {
     /// A point of the axis (length).
     pub centre: D::Vector,

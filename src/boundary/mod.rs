@@ -64,6 +64,11 @@ pub trait Wall<D: Dim>: Send + Sync + std::fmt::Debug {
 /// A plane wall `{x : (x - point) . normal = 0}` moving with constant `velocity`; particles
 /// live on the side the unit `normal` points to.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Plane<D: Dim> {
     /// A point of the plane at `t = 0` (length).
     pub point: D::Vector,
@@ -167,6 +172,11 @@ impl<D: Dim> From<Cylinder<D>> for WallShape<D> {
 
 /// A prescribed rigid motion for a group of driven particles.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub enum Motion<D: Dim> {
     /// The group stays where it is.
     Fixed,
@@ -334,6 +344,11 @@ impl<D: Dim> Placement<D> {
 /// A rigid group of driven particles following one [`Motion`]. The group's particles keep
 /// their positions at `t = 0` as reference.
 #[derive(Clone, Debug)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct DrivenGroup<D: Dim> {
     /// Member ids.
     pub members: Vec<ParticleId>,

@@ -5,6 +5,11 @@ use crate::particles::ParticleId;
 
 /// One fragment of a fracture.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Fragment<D: Dim> {
     /// Id in the scene, or `None` when the fragment fell below the sieve radius and was
     /// booked as dust instead of being inserted.
@@ -19,6 +24,11 @@ pub struct Fragment<D: Dim> {
 
 /// The balance of one fracture: fragments (both, including sieved dust) minus parent.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Balance<D: Dim> {
     /// Change of mass (mass units; zero up to rounding, exactly zero by construction).
     pub mass: f64,
@@ -35,6 +45,11 @@ pub struct Balance<D: Dim> {
 
 /// A fracture: one parent replaced by two fragments.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Fracture<D: Dim> {
     /// Simulated time (time).
     pub time: f64,
@@ -61,6 +76,7 @@ pub struct Fracture<D: Dim> {
 
 /// Why a particle left the scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum RemovalReason {
     /// A fragment below the sieve radius (booked as dust).
     Sieve,
@@ -68,6 +84,11 @@ pub enum RemovalReason {
 
 /// A particle (or a fragment that was never inserted) removed with its mass booked.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Removal<D: Dim> {
     /// Simulated time (time).
     pub time: f64,
@@ -87,6 +108,11 @@ pub struct Removal<D: Dim> {
 
 /// A raw (feed) particle inserted with its mass debited from the booked mass.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Insertion<D: Dim> {
     /// Simulated time (time).
     pub time: f64,
@@ -104,6 +130,11 @@ pub struct Insertion<D: Dim> {
 
 /// One entry of the event log.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub enum BreakageEvent<D: Dim> {
     /// See [`Fracture`].
     Fracture(Fracture<D>),
@@ -116,6 +147,11 @@ pub enum BreakageEvent<D: Dim> {
 /// Running totals over all events since the model was created (not cleared by
 /// [`EventLog::drain`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Totals<D: Dim> {
     /// Number of fractures.
     pub fractures: u64,
@@ -162,6 +198,11 @@ impl<D: Dim> Default for Totals<D> {
 /// The event log of a breakage model: a list of events (readable by any observer, drained
 /// by long runs) plus running [`Totals`].
 #[derive(Clone, Debug)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct EventLog<D: Dim> {
     events: Vec<BreakageEvent<D>>,
     totals: Totals<D>,

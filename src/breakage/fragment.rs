@@ -39,6 +39,7 @@ pub trait Fragmenter: Clone + Send + Sync + std::fmt::Debug {
 /// assert!((rr.cdf(0.5) - q).abs() < 1e-15);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RosinRammler {
     /// Exponent `beta` (> 0; paper: 1).
     pub beta: f64,

@@ -9,6 +9,11 @@ use rand::Rng;
 
 /// Where raw particles may be inserted: their centres are drawn uniformly in this region.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub enum FeedRegion<D: Dim> {
     /// The axis-aligned box `lo <= x <= hi` (length).
     Box {
@@ -90,6 +95,11 @@ impl<D: Dim> FeedRegion<D> {
 /// [`StepError::Edit`](crate::StepError::Edit) wrapping
 /// [`ConfigError::NoFreePlace`].
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct FeedRecipe<D: Dim> {
     /// Radius of raw particles (length); must exceed the sieve radius.
     pub radius: f64,

@@ -92,6 +92,7 @@ pub trait Breakage<D: Dim>: Sized + Send + Sync + std::fmt::Debug {
 
 /// No breakage: particles never break. Costs nothing in the step loop.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NoBreakage;
 
 impl<D: Dim> Breakage<D> for NoBreakage {

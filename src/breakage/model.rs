@@ -88,6 +88,14 @@ struct Candidate<D: Dim> {
 /// # Ok::<(), grist::Error>(())
 /// ```
 #[derive(Clone, Debug)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound(
+        serialize = "F: serde::Serialize",
+        deserialize = "F: serde::Deserialize<'de>"
+    ))
+)]
 pub struct WeibullBreakage<D: Dim, F: Fragmenter = RosinRammler> {
     strength: Weibull,
     fragmenter: F,
@@ -97,6 +105,8 @@ pub struct WeibullBreakage<D: Dim, F: Fragmenter = RosinRammler> {
     log: EventLog<D>,
     booked_mass: f64,
     failed_feed_steps: u64,
+    /// Scratch of the step's decision (cleared before use).
+    #[cfg_attr(feature = "serde", serde(skip))]
     candidates: Vec<Candidate<D>>,
     /// Twin relations seeded since the last step's decision (not yet in the pair list).
     seeded: Vec<(ParticleId, ParticleId)>,

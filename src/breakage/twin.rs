@@ -7,6 +7,7 @@ use crate::error::{non_negative, positive, ConfigError};
 /// Per-contact state of [`WeibullBreakage`](super::WeibullBreakage), kept in the pair list
 /// (and in wall contacts) and reset to `Default` when the contact opens.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BreakPairState {
     /// Largest normal force this contact has reached so far (force units).
     pub peak: f64,
@@ -32,6 +33,7 @@ impl BreakPairState {
 
 /// How the compression `xi*` of Eq. 19 is measured.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum TwinCompression {
     /// Eq. 20 as printed: `xi*(k) = |r_ij(k-1)| - |r_ij(k)|`, the compression during the last
     /// step. `Y xi*` is then about `Y |v_n| dt`, i.e. an extra dashpot whose strength scales
@@ -53,6 +55,7 @@ pub enum TwinCompression {
 /// fragments with anybody else are never modified. `stiffness` and `gamma_n` should equal
 /// the contact law's `Y` and `gamma_N`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TwinTransient {
     /// `Y` of Eq. 19 (force / length; paper 8e6 g s^-2).
     pub stiffness: f64,

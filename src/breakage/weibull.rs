@@ -25,6 +25,7 @@ use crate::error::{positive, ConfigError};
 /// # Ok::<(), grist::ConfigError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Weibull {
     /// Material constant `c` (> 0; units make `S` dimensionless).
     pub c: f64,

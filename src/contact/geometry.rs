@@ -4,6 +4,7 @@ use crate::dim::{Dim, VectorOps};
 
 /// Which lever arm carries the tangential force into torques (MODEL.md section 1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum LeverArm {
     /// The particle radius `R_i` (the paper's choice). Angular momentum is then not exactly
     /// conserved in a collision (about 4e-4 of it lost per impact at 10 cm/s).

@@ -92,6 +92,7 @@ pub const RESTITUTION_C1: f64 = 1.153_448_858_095_288_8;
 /// assert!((tc - 9.90e-6).abs() < 0.01e-6);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Hertz {
     /// Effective modulus `E*` (force / area); `k_h = (4/3) E*`.
     pub modulus: f64,

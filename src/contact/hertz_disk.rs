@@ -61,6 +61,7 @@ pub const DISK_MAX_REDUCED_OVERLAP: f64 = 0.716_531_310_573_789_3;
 /// assert!((xi / 7e-4 - 1.0).abs() < 1e-14);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HertzDisk {
     /// Line modulus `Y_r = E_r L` (force / length).
     pub line_modulus: f64,

@@ -24,6 +24,7 @@ use crate::error::{non_negative, positive, ConfigError};
 /// (with [`super::PaperLaw`] it creeps). Without rolling resistance a round particle still
 /// rolls down any incline.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CundallStrack {
     /// Normal stiffness `k_n` (force / length).
     pub stiffness: f64,

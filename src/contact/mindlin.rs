@@ -44,6 +44,7 @@ use crate::error::{positive, ConfigError};
 /// assert!((law.shear_modulus - g / (2.0 * 1.76)).abs() < 1e-3 * law.shear_modulus);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HertzMindlin {
     /// Normal force, damping, `gamma_t`, `mu`, normal mode and time-step reference.
     pub hertz: Hertz,
@@ -53,6 +54,7 @@ pub struct HertzMindlin {
 
 /// Per-contact state of [`HertzMindlin`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MindlinHistory<V> {
     /// Tangential displacement `delta` (length), in the tangent plane.
     pub displacement: V,

@@ -6,6 +6,7 @@ use crate::error::{non_negative, positive, ConfigError};
 
 /// Whether the normal force may become attractive (MODEL.md section 2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum NormalMode {
     /// The paper's law as printed: `F_N = Y xi - m_eff gamma_N (v_ij . n)` for every
     /// `xi > 0`, so the dashpot makes `F_N` attractive just before separation.
@@ -78,6 +79,7 @@ impl NormalMode {
 /// assert!((e - 0.9157).abs() < 1e-3);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PaperLaw {
     /// Normal stiffness `Y` (force / length). Paper: 8e6 g s^-2.
     pub stiffness: f64,

@@ -47,6 +47,7 @@ use crate::error::ConfigError;
 /// assert_eq!(law.lag, 0.5);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TouchResolved<L> {
     /// The wrapped law.
     pub inner: L,
@@ -59,6 +60,7 @@ pub struct TouchResolved<L> {
 /// Per-contact state of [`TouchResolved`]: the wrapped law's history, two flags and the
 /// release correction last applied.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TouchHistory<H, V> {
     /// The wrapped law's history.
     pub inner: H,

@@ -8,6 +8,7 @@ use crate::particles::Particles;
 /// drift), for translation and rotation. First order; symplectic for conservative forces.
 /// Stable for `omega0 h < 2`.
 #[derive(Clone, Copy, Debug, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SymplecticEuler;
 
 impl<D: Dim> Integrator<D> for SymplecticEuler {

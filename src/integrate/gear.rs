@@ -40,12 +40,17 @@ pub const GEAR6_CORRECTOR_POSITION_ONLY: [f64; 6] = [
 /// The default coefficients are [`GEAR6_CORRECTOR`] (`c_0 = 3/16`, for velocity-dependent
 /// forces); [`Gear6::position_only`] selects [`GEAR6_CORRECTOR_POSITION_ONLY`].
 #[derive(Clone, Debug)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Gear6<D: Dim> {
     coefficients: [f64; 6],
     /// `r_2..r_5` per particle (translation).
-    lin: Vec<[D::Vector; 4]>,
+    pub(crate) lin: Vec<[D::Vector; 4]>,
     /// `q_2..q_5` per particle (rotation).
-    ang: Vec<[D::Angular; 4]>,
+    pub(crate) ang: Vec<[D::Angular; 4]>,
 }
 
 impl<D: Dim> Default for Gear6<D> {

@@ -13,9 +13,14 @@ use crate::particles::{Flags, Particles};
 /// predicted velocity keeps it second order (MODEL.md section 3). Stable for
 /// `omega0 h < 2`. For conservative forces its energy error oscillates without drift.
 #[derive(Clone, Debug)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct VelocityVerlet<D: Dim> {
-    half_vel: Vec<D::Vector>,
-    half_spin: Vec<D::Angular>,
+    pub(crate) half_vel: Vec<D::Vector>,
+    pub(crate) half_spin: Vec<D::Angular>,
 }
 
 impl<D: Dim> Default for VelocityVerlet<D> {

@@ -21,7 +21,7 @@
 mod builder;
 mod kernel;
 #[cfg(feature = "parallel")]
-mod owned;
+pub(crate) mod owned;
 
 pub use builder::{SimulationBuilder, DEFAULT_STEPS_PER_CONTACT};
 
@@ -39,6 +39,7 @@ use crate::particles::{ParticleId, ParticleSpec, Particles};
 
 /// A contact between a particle and an analytic wall, with its per-contact state.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct WallContact<H, S> {
     /// Dense index of the particle.
     pub particle: u32,
@@ -85,7 +86,7 @@ pub struct Simulation<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>
     pub(crate) groups: Vec<DrivenGroup<D>>,
     pub(crate) neighbor: NeighborList<D, L::History, B::PairState>,
     pub(crate) wall_contacts: Vec<WallContact<L::History, B::PairState>>,
-    wall_scratch: Vec<WallContact<L::History, B::PairState>>,
+    pub(crate) wall_scratch: Vec<WallContact<L::History, B::PairState>>,
     pub(crate) gravity: D::Vector,
     pub(crate) dt: f64,
     pub(crate) time: f64,
@@ -94,22 +95,22 @@ pub struct Simulation<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>
     pub(crate) rng: rand_pcg::Pcg64,
     pub(crate) densities: Vec<f64>,
     pub(crate) thickness: f64,
-    min_radius_hint: Option<f64>,
-    structure_changed: bool,
+    pub(crate) min_radius_hint: Option<f64>,
+    pub(crate) structure_changed: bool,
     /// Insertions plus removals so far: a step whose breakage model edited the store
     /// checks all particles for finiteness, not only those the integrator corrected.
-    edits: u64,
+    pub(crate) edits: u64,
     /// Dense indices of the driven groups' members (see `drive`) and the edit count they
     /// were looked up at.
-    drive_index: Vec<u32>,
-    drive_index_edits: Option<u64>,
-    pending_error: Option<StepError>,
+    pub(crate) drive_index: Vec<u32>,
+    pub(crate) drive_index_edits: Option<u64>,
+    pub(crate) pending_error: Option<StepError>,
     /// Cross-pair slots of the parallel force loop (see `owned`).
     #[cfg(feature = "parallel")]
-    owned: owned::Scratch<D>,
+    pub(crate) owned: owned::Scratch<D>,
     /// Whether [`Simulation::insert`] accepts overlapping particles (from
     /// [`SimulationBuilder::allow_initial_overlap`]).
-    allow_overlap: bool,
+    pub(crate) allow_overlap: bool,
 }
 
 impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>> Simulation<D, L, I, NoBreakage> {
