@@ -15,6 +15,18 @@
 //! CSV time series (drum torque and drawn power, grains, fractures, kinetic energy), the
 //! fracture events and a VTK series. Exit code 2 on bad
 //! options, 1 when the run fails. See `docs/ball-mill.md`.
+//!
+//! Checkpoints (feature `serde`): `--checkpoint-every T` writes `<out>/checkpoint.ckpt`
+//! every `T` s of simulated time and at the end; `--resume FILE` continues such a run on
+//! the bit-identical trajectory (the run plan, relaxation plus measured time, counts from
+//! the start of the original run; the series, pictures and summary cover the part after
+//! the resume). See `docs/checkpoint.md`.
+//!
+//! ```text
+//! cargo run --release --features serde --example ball_mill -- --checkpoint-every 0.05
+//! cargo run --release --features serde --example ball_mill -- \
+//!     --resume target/ball_mill/section4-0.64nc-s1/checkpoint.ckpt
+//! ```
 
 use grist::analysis::{
     Bins, ChainParams, ForceChains, FragmentDistribution, Grid, Observables, ObservablesConfig,
@@ -33,6 +45,52 @@ use std::path::Path;
 use std::time::Instant;
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
+
+/// What a checkpoint needs of the integrator and the breakage model (nothing without the
+/// `serde` feature, where `--checkpoint-every` and `--resume` are refused).
+#[cfg(feature = "serde")]
+use grist::checkpoint::CheckpointPart as Persist;
+/// What a checkpoint needs of the integrator and the breakage model (nothing without the
+/// `serde` feature, where `--checkpoint-every` and `--resume` are refused).
+#[cfg(not(feature = "serde"))]
+trait Persist {}
+#[cfg(not(feature = "serde"))]
+impl<T> Persist for T {}
+
+/// Saves and restores the mill's simulation (one body for both breakage models).
+macro_rules! checkpoint_methods {
+    () => {
+        fn save<I: Integrator<D2> + Persist>(sim: &Sim<I, Self>, path: &Path) -> Res<()> {
+            #[cfg(feature = "serde")]
+            {
+                sim.save_checkpoint_to(path)?;
+                Ok(())
+            }
+            #[cfg(not(feature = "serde"))]
+            {
+                let _ = (sim, path);
+                Err(NO_SERDE.into())
+            }
+        }
+        fn restore<I: Integrator<D2> + Persist>(sim: &mut Sim<I, Self>, path: &Path) -> Res<()> {
+            #[cfg(feature = "serde")]
+            {
+                sim.restore_from_path(path)
+                    .map_err(|e| format!("resuming from {}: {e}", path.display()))?;
+                Ok(())
+            }
+            #[cfg(not(feature = "serde"))]
+            {
+                let _ = (sim, path);
+                Err(NO_SERDE.into())
+            }
+        }
+    };
+}
+
+#[cfg(not(feature = "serde"))]
+const NO_SERDE: &str =
+    "--checkpoint-every and --resume need the `serde` feature (cargo run --features serde)";
 
 /// Picture format: PNG with the default `png` feature, SVG without.
 #[cfg(feature = "png")]
@@ -93,6 +151,10 @@ trait BreakageReport: Breakage<D2> {
     fn fragment_ids(&self) -> Vec<ParticleId>;
     /// Sieve radius (length), below which fragments are booked as dust.
     fn sieve_radius(&self) -> f64;
+    /// Writes a checkpoint of `sim` to `path` atomically.
+    fn save<I: Integrator<D2> + Persist>(sim: &Sim<I, Self>, path: &Path) -> Res<()>;
+    /// Restores `sim` (built from the same options) from the checkpoint at `path`.
+    fn restore<I: Integrator<D2> + Persist>(sim: &mut Sim<I, Self>, path: &Path) -> Res<()>;
 }
 
 impl BreakageReport for NoBreakage {
@@ -111,6 +173,7 @@ impl BreakageReport for NoBreakage {
     fn sieve_radius(&self) -> f64 {
         DEFAULT_SIEVE_RADIUS_CGS
     }
+    checkpoint_methods!();
 }
 
 impl BreakageReport for WeibullBreakage<D2> {
@@ -149,9 +212,10 @@ impl BreakageReport for WeibullBreakage<D2> {
     fn sieve_radius(&self) -> f64 {
         WeibullBreakage::sieve_radius(self)
     }
+    checkpoint_methods!();
 }
 
-fn with_breakage<I: Integrator<D2>>(opts: &RunOptions, integrator: I) -> Res<String> {
+fn with_breakage<I: Integrator<D2> + Persist>(opts: &RunOptions, integrator: I) -> Res<String> {
     let desc: BallMill = opts
         .preset
         .mill()
@@ -169,7 +233,7 @@ fn with_breakage<I: Integrator<D2>>(opts: &RunOptions, integrator: I) -> Res<Str
 type Sim<I, B> = Simulation<D2, PaperLaw, I, B>;
 
 /// Relaxes, measures, writes the outputs and returns the JSON summary line.
-fn drive<I: Integrator<D2>, B: BreakageReport>(
+fn drive<I: Integrator<D2> + Persist, B: BreakageReport>(
     opts: &RunOptions,
     desc: &BallMill,
     mut mill: Mill<I, B>,
@@ -178,9 +242,47 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
     std::fs::create_dir_all(out)?;
     let dt = mill.sim.dt();
     let relax_steps = (opts.relax / dt).ceil() as u64;
-    let measure_steps = (opts.duration / dt).ceil() as u64;
-    let total = relax_steps + measure_steps;
-    let mass0 = mill.sim.particles().free_mass();
+    let total = relax_steps + (opts.duration / dt).ceil() as u64;
+    // Checkpoints every `every` steps of the run (counted from its start, so that a resumed
+    // run writes them at the same steps), and at the end.
+    let checkpoint = opts.checkpoint_every.map(|t| {
+        (
+            ((t / dt).round() as u64).max(1),
+            out.join("checkpoint.ckpt"),
+        )
+    });
+    let save_checkpoint = |sim: &Sim<I, B>| -> Res<()> {
+        if let Some((every, path)) = &checkpoint {
+            if sim.steps() % every == 0 || sim.steps() == total {
+                B::save(sim, path)?;
+            }
+        }
+        Ok(())
+    };
+    if let Some(path) = &opts.resume {
+        B::restore(&mut mill.sim, path)?;
+        eprintln!(
+            "ball_mill: resumed from {} at step {} (t = {:.6} s)",
+            path.display(),
+            mill.sim.steps(),
+            mill.sim.time()
+        );
+        if mill.sim.steps() >= total {
+            return Err(format!(
+                "the checkpoint is at step {}, at or past the end of this run ({total} steps): \
+                 give a longer --duration",
+                mill.sim.steps()
+            )
+            .into());
+        }
+    } else if checkpoint.is_some() {
+        // Fail on an unusable checkpoint path now, not after the first interval.
+        save_checkpoint(&mill.sim)?;
+    }
+    let resumed_at = mill.sim.steps();
+    let relax_left = relax_steps.saturating_sub(resumed_at);
+    let measure_steps = total - resumed_at - relax_left;
+    let mass0 = mill.sim.particles().free_mass() + mill.sim.breakage().booked_mass();
     eprintln!(
         "ball_mill: {}, {} grains, {} wall particles ({} lifters), fill {:.3}, speed {} n_c \
          (omega = {:.3} rad/s, n_c = {:.3} /s), breakage {}, dt = {:.3e} s, {} relaxation + {} \
@@ -195,15 +297,16 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
         mill.layout.critical_speed,
         if opts.breakage { "on" } else { "off" },
         dt,
-        relax_steps,
+        relax_left,
         measure_steps,
         out.display()
     );
     let clock = Instant::now();
     let mut last_report = Instant::now();
     let mut free_steps: u64 = 0;
+    let left = relax_left + measure_steps;
     let mut report = |sim: &Sim<I, B>, done: u64, free_steps: u64| {
-        if last_report.elapsed().as_secs_f64() < 3.0 && done < total {
+        if last_report.elapsed().as_secs_f64() < 3.0 && done < left {
             return;
         }
         last_report = Instant::now();
@@ -213,18 +316,19 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
             "  t = {:.4} s ({:5.1} %), {:6} grains, {} fractures, {:.0} steps/s, {:.2e} \
              particle-steps/s, ETA {:.0} s",
             sim.time(),
-            100.0 * done as f64 / total as f64,
+            100.0 * done as f64 / left as f64,
             sim.particles().free_count(),
             sim.breakage().fractures(),
             rate,
             free_steps as f64 / secs,
-            (total - done) as f64 / rate.max(1e-9)
+            (left - done) as f64 / rate.max(1e-9)
         );
     };
 
     // Relaxation: the placed bed settles while the drum ramps up.
-    for k in 0..relax_steps {
+    for k in 0..relax_left {
         mill.sim.step()?;
+        save_checkpoint(&mill.sim)?;
         free_steps += mill.sim.particles().free_count() as u64;
         report(&mill.sim, k + 1, free_steps);
     }
@@ -233,7 +337,7 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
     // Every step enters the averages; the kept series is thinned to about 5000 samples.
     let mut meter = mill
         .power_meter()
-        .series_stride(((opts.duration / dt) as u64 / 5000).max(1));
+        .series_stride((measure_steps / 5000).max(1));
     let fractures0 = mill.sim.breakage().fractures();
     let t0 = mill.sim.time();
     let m = desc.drum_radius;
@@ -267,6 +371,7 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
     let mut fractures_seen = fractures0;
     for k in 1..=measure_steps {
         mill.sim.step()?;
+        save_checkpoint(&mill.sim)?;
         free_steps += mill.sim.particles().free_count() as u64;
         let load = meter.sample(&mill.sim);
         if k % sample_every == 0 {
@@ -307,7 +412,7 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
             }
             fractures_seen = fractures;
         }
-        report(&mill.sim, relax_steps + k, free_steps);
+        report(&mill.sim, relax_left + k, free_steps);
     }
     let secs = clock.elapsed().as_secs_f64();
     let sim_time = mill.sim.time() - t0;
@@ -354,7 +459,7 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
         "{{\"example\":\"ball_mill\",\"preset\":\"{}\",\"grains\":{},\"grains_initial\":{},\
          \"wall_particles\":{},\"lifters\":{},\"fill\":{:.4},\"speed_fraction\":{},\
          \"omega\":{:.4},\"critical_speed\":{:.4},\"integrator\":\"{}\",\"breakage\":{},\
-         \"seed\":{},\"strength\":{},\"dt\":{:e},\"relax_time\":{},\"sim_time\":{:.6},\"steps\":{},\
+         \"seed\":{},\"strength\":{},\"dt\":{:e},\"relax_time\":{},\"sim_time\":{:.6},\"steps\":{},\"resumed_from_step\":{},\
          \"fractures\":{},\"fracture_rate\":{:.4},\"mass_error\":{:e},\"wall_seconds\":{:.2},\
          \"particle_steps_per_s\":{:.4e},\"power\":{:.6e},\"torque\":{:.6e},\
          \"power_unit\":\"erg/s\",\"frames\":{},\"chain_member_fraction\":{:.4},\
@@ -376,6 +481,7 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
         opts.relax,
         sim_time,
         mill.sim.steps(),
+        resumed_at,
         fractures,
         fractures as f64 / sim_time,
         mass_error,

@@ -570,6 +570,10 @@ struct Decoded<D: Dim, I, B, H, S> {
     state: State<D, H, S>,
 }
 
+/// [`Decoded`] for a simulation's types.
+type DecodedOf<D, L, I, B> =
+    Decoded<D, I, B, <L as ContactLaw<D>>::History, <B as Breakage<D>>::PairState>;
+
 impl<D, L, I, B> Simulation<D, L, I, B>
 where
     D: Dim,
@@ -657,7 +661,7 @@ where
         law: &L,
         integrator: &I,
         breakage: &B,
-    ) -> Result<Decoded<D, I, B, L::History, B::PairState>, CheckpointError> {
+    ) -> Result<DecodedOf<D, L, I, B>, CheckpointError> {
         let body = payload(file)?;
         let (info, rest): (CheckpointInfo, _) = take(body, "info")?;
         if info.dimension != D::N as u32 {
@@ -686,7 +690,7 @@ where
         state.particles.check_consistent().map_err(corrupt)?;
         let n = state.particles.len();
         let s = &state.scalars;
-        if !(s.dt.is_finite() && s.dt > 0.0) || !s.time.is_finite() {
+        if !(s.dt.is_finite() && s.dt > 0.0 && s.time.is_finite()) {
             return Err(corrupt("time step or time"));
         }
         if s.densities.is_empty()
@@ -730,11 +734,7 @@ where
         })
     }
 
-    fn assemble(
-        law: L,
-        d: Decoded<D, I, B, L::History, B::PairState>,
-        walls: Vec<WallShape<D>>,
-    ) -> Self {
+    fn assemble(law: L, d: DecodedOf<D, L, I, B>, walls: Vec<WallShape<D>>) -> Self {
         let s = d.state;
         let c = s.scalars;
         Simulation {

@@ -350,6 +350,14 @@ impl<D: Dim> Particles<D> {
         if self.index_of.iter().filter(|&&k| k != u32::MAX).count() != n {
             return Err("particle id map lists ids that are not in the store");
         }
+        // As the builder validates: finite state, positive radii and masses.
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if !self.all_finite()
+            || !self.radius.iter().all(|&r| positive(r))
+            || !self.mass.iter().all(|&m| positive(m))
+        {
+            return Err("particle state not finite, or a radius or mass not positive");
+        }
         Ok(())
     }
 

@@ -116,3 +116,28 @@ fn bad_options_name_what_is_wrong() {
         Err(OptionsError::MissingValue(_))
     ));
 }
+
+#[test]
+fn checkpoint_options_are_read_and_bad_ones_named() {
+    let o = run(&[]);
+    assert_eq!((o.checkpoint_every, o.resume), (None, None));
+    let o = run(&["--checkpoint-every", "0.05", "--resume=target/mill.ckpt"]);
+    assert_eq!(o.checkpoint_every, Some(0.05));
+    assert_eq!(o.resume, Some(PathBuf::from("target/mill.ckpt")));
+    for (args, named) in [
+        (&["--checkpoint-every", "0"][..], "--checkpoint-every"),
+        (&["--checkpoint-every", "-1"][..], "-1"),
+        (&["--checkpoint-every", "soon"][..], "soon"),
+        (&["--checkpoint-every"][..], "--checkpoint-every"),
+        (&["--resume="][..], "--resume"),
+        (&["--resume"][..], "--resume"),
+    ] {
+        let msg = parse(args.iter())
+            .expect_err(&format!("{args:?} accepted"))
+            .to_string();
+        assert!(
+            msg.contains(named),
+            "{args:?}: {msg:?} does not name {named}"
+        );
+    }
+}

@@ -31,6 +31,13 @@ Options:
   --chains TOPOLOGY    how force-chain triples are joined: linear (non-branching
                        chains, the paper's reading; default) or network (connected
                        sets of triples)
+  --checkpoint-every T write a checkpoint every T s of simulated time (and at the end)
+                       to <out>/checkpoint.ckpt, atomically (needs the `serde` feature)
+  --resume FILE        continue the run saved in FILE (a checkpoint of this example
+                       with the same preset, speed, seed, strength, breakage and
+                       integrator; other options are refused by name); the trajectory
+                       is bit-identical to an uninterrupted run, the series, pictures
+                       and summary cover the part after the resume
   -h, --help           print this help and exit
 ";
 
@@ -84,6 +91,10 @@ pub struct RunOptions {
     pub strength: f64,
     /// How force-chain triples are joined (see [`crate::analysis::chains`]).
     pub chains: ChainTopology,
+    /// Interval of simulated time between checkpoints (s), if any.
+    pub checkpoint_every: Option<f64>,
+    /// Checkpoint file to resume from, if any.
+    pub resume: Option<PathBuf>,
 }
 
 /// What the command line asks for.
@@ -124,6 +135,7 @@ fn number(option: &str, value: &str, min_exclusive: f64, max: f64) -> Result<f64
         expected: match option {
             "--speed" => "a number in (0, 3]",
             "--strength" => "a positive force in dyn",
+            "--checkpoint-every" => "a positive number of seconds (at most 1000)",
             _ => "a positive number of seconds (at most 1000)",
         },
     };
@@ -162,6 +174,8 @@ pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Command
     let mut snapshots = 4usize;
     let mut strength = super::DEFAULT_FRACTURE_FORCE;
     let mut chains = ChainTopology::default();
+    let mut checkpoint_every = None;
+    let mut resume = None;
     let mut k = 0;
     while k < args.len() {
         let arg = args[k].as_str();
@@ -185,6 +199,8 @@ pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Command
             "--snapshots",
             "--strength",
             "--chains",
+            "--checkpoint-every",
+            "--resume",
         ];
         if !known.contains(&name) {
             return Err(OptionsError::Unknown(arg.to_string()));
@@ -255,6 +271,15 @@ pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Command
                 chains =
                     ChainTopology::from_name(&value).ok_or_else(|| invalid("linear or network"))?;
             }
+            "--checkpoint-every" => {
+                checkpoint_every = Some(number(name, &value, 0.0, 1000.0)?);
+            }
+            "--resume" => {
+                if value.is_empty() {
+                    return Err(invalid("a checkpoint file"));
+                }
+                resume = Some(PathBuf::from(value));
+            }
             _ => unreachable!("checked against the known options"),
         }
         k += 1;
@@ -280,5 +305,7 @@ pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Command
         snapshots,
         strength,
         chains,
+        checkpoint_every,
+        resume,
     }))
 }
