@@ -34,8 +34,8 @@
 //! written; it is refilled before it is read.
 //!
 //! # File format
-//! `MAGIC` (8 bytes), [`FORMAT_VERSION`] (u32, little endian), payload length (u64 LE), FNV-1a
-//! 64-bit checksum of the payload (u64 LE), then the payload in the
+//! `MAGIC` (8 bytes), [`FORMAT_VERSION`] (u32, little endian), payload length (u64 LE), the
+//! 64-bit [`checksum`] of the payload (u64 LE), then the payload in the
 //! [postcard](https://docs.rs/postcard) encoding: a [`CheckpointInfo`], the law, the
 //! integrator, the breakage model and the scene state. A file that does not start with the
 //! magic, has another version, is shorter or longer than its header says, or whose checksum
@@ -390,16 +390,41 @@ struct State<D: Dim, H, S> {
     scalars: Scalars<D>,
 }
 
-/// FNV-1a, 64 bits: the checksum of the payload (no dependency; detects any single-byte
-/// change and, with probability `1 - 2^-64`, random corruption).
+/// The checksum of a payload: FNV-1a's multiply (by the 64-bit FNV prime) on 64-bit words in
+/// four interleaved lanes, each step followed by a rotation, the lanes folded together with
+/// the length, the tail bytes FNV-1a, then a final avalanche (no dependency). Every step is
+/// a bijection of the lane state, so any change confined to one aligned 8-byte word (any
+/// single flipped byte or bit) always changes the checksum; random corruption goes unseen
+/// with probability about `2^-64`. Eight bytes per multiply and four independent lanes make
+/// it about ten times faster than byte-wise FNV-1a (measured in `docs/performance.md`).
 #[must_use]
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+pub fn checksum(bytes: &[u8]) -> u64 {
+    const PRIME: u64 = 0x0000_0100_0000_01b3;
+    let mut lanes: [u64; 4] = [
+        0xcbf2_9ce4_8422_2325,
+        0x8422_2325_cbf2_9ce4,
+        0x9e37_79b9_7f4a_7c15,
+        0xc2b2_ae3d_27d4_eb4f,
+    ];
+    let mut blocks = bytes.chunks_exact(32);
+    for block in &mut blocks {
+        for (lane, word) in lanes.iter_mut().zip(block.chunks_exact(8)) {
+            let mut w = [0u8; 8];
+            w.copy_from_slice(word);
+            *lane = ((*lane ^ u64::from_le_bytes(w)).wrapping_mul(PRIME)).rotate_left(29);
+        }
     }
-    h
+    let mut h = lanes[0]
+        ^ lanes[1].rotate_left(16)
+        ^ lanes[2].rotate_left(32)
+        ^ lanes[3].rotate_left(48)
+        ^ bytes.len() as u64;
+    for &b in blocks.remainder() {
+        h = (h ^ u64::from(b)).wrapping_mul(PRIME);
+    }
+    h ^= h >> 33;
+    h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+    h ^ (h >> 33)
 }
 
 fn encode<T: Serialize + ?Sized>(value: &T, out: Vec<u8>) -> Result<Vec<u8>, CheckpointError> {
@@ -455,7 +480,7 @@ pub fn payload(file: &[u8]) -> Result<&[u8], CheckpointError> {
             extra: body.len() as u64 - len,
         });
     }
-    let computed = fnv1a64(body);
+    let computed = checksum(body);
     if computed != stored {
         return Err(CheckpointError::ChecksumMismatch { stored, computed });
     }
@@ -630,7 +655,7 @@ where
         out = encode(&self.breakage, out)?;
         out = encode(&state, out)?;
         let len = (out.len() - HEADER_BYTES) as u64;
-        let sum = fnv1a64(&out[HEADER_BYTES..]);
+        let sum = checksum(&out[HEADER_BYTES..]);
         out[..8].copy_from_slice(&MAGIC);
         out[8..12].copy_from_slice(&FORMAT_VERSION.to_le_bytes());
         out[12..20].copy_from_slice(&len.to_le_bytes());

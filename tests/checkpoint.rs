@@ -664,6 +664,32 @@ fn truncated_corrupt_and_other_version_files_are_errors_not_panics() {
         assert!(expected, "flip at {at}: {e}");
         flips += 1;
     }
+    // Two bits flipped anywhere in the payload (pseudo-random pairs of positions).
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = |n: usize| {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 33) as usize % n
+    };
+    let bits = 8 * (file.len() - HEADER_BYTES);
+    for _ in 0..3000 {
+        let (a, b) = (next(bits), next(bits));
+        if a == b {
+            continue;
+        }
+        let mut f = file.clone();
+        for bit in [a, b] {
+            f[HEADER_BYTES + bit / 8] ^= 1 << (bit % 8);
+        }
+        assert!(
+            matches!(
+                load_small(&f),
+                Err(CheckpointError::ChecksumMismatch { .. })
+            ),
+            "bits {a} and {b}"
+        );
+    }
     // Flips behind a valid checksum (a crafted file): decode errors or a consistent state
     // that runs (or stops with a step error), never a panic.
     let (mut refused, mut accepted) = (0, 0);
@@ -671,7 +697,7 @@ fn truncated_corrupt_and_other_version_files_are_errors_not_panics() {
         for mask in [0x01u8, 0x80, 0xff] {
             let mut f = file.clone();
             f[at] ^= mask;
-            let sum = grist::checkpoint::fnv1a64(&f[HEADER_BYTES..]);
+            let sum = grist::checkpoint::checksum(&f[HEADER_BYTES..]);
             f[20..28].copy_from_slice(&sum.to_le_bytes());
             match load_small(&f) {
                 Ok(mut sim) => {
