@@ -52,7 +52,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let write = clock.elapsed().as_secs_f64() / f64::from(reps);
 
     let (law, integrator, breakage) = (
-        sim.law().clone(),
+        *sim.law(),
         sim.integrator().clone(),
         sim.breakage().clone(),
     );

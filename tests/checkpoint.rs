@@ -781,29 +781,85 @@ fn checkpoint_of_the_other_build_resumes_to_rounding() {
     assert!(at_save < 1e-12 && at_end < 1e-12, "{at_save:e} {at_end:e}");
 }
 
-#[cfg(feature = "parallel")]
 #[path = "../examples/throughput/scenes.rs"]
 mod scenes;
+
+/// The 6000-disk drum of `tests/parallel.rs` (two owner chunks, so the serial and the
+/// parallel force loops add in different orders), Gear 6.
+fn large_drum() -> Simulation<D2, PaperLaw, Gear6<D2>> {
+    let mut scene = scenes::drum_initial(6000).unwrap();
+    for d in &mut scene.disks {
+        d.pos *= 0.8;
+    }
+    scenes::build(
+        &scene,
+        scenes::production_law(),
+        Gear6::new(),
+        scene.omega,
+        scenes::DT,
+    )
+    .unwrap()
+}
+
+fn large_path(build: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("checkpoint-large-{build}.ckpt"))
+}
+
+/// Writes this build's checkpoint of [`large_drum`] after 100 steps (not kept in the
+/// repository: 1.7 MB); see `large_checkpoint_of_the_other_build`.
+#[test]
+#[ignore = "writes a 1.7 MB checkpoint into the target folder"]
+fn write_large() {
+    let mut sim = large_drum();
+    sim.run_steps(100).unwrap();
+    sim.save_checkpoint_to(large_path(THIS_BUILD)).unwrap();
+}
+
+/// Resumes the other build's [`write_large`] checkpoint and compares it with this build's
+/// straight run, at the save and 100 steps later (run `write_large` in both builds first;
+/// `docs/checkpoint.md` has the commands and the figures).
+#[test]
+#[ignore = "needs write_large of the other build"]
+fn large_checkpoint_of_the_other_build() {
+    let mut resumed = Simulation::<D2, _, _, _>::load_checkpoint_from(
+        large_path(OTHER_BUILD),
+        scenes::production_law(),
+        Gear6::new(),
+        NoBreakage,
+    )
+    .unwrap();
+    let mut straight = large_drum();
+    let deviation = |a: &Simulation<D2, PaperLaw, Gear6<D2>>,
+                     b: &Simulation<D2, PaperLaw, Gear6<D2>>| {
+        let (p, q) = (a.particles(), b.particles());
+        assert_eq!(p.id, q.id);
+        let (mut dx, mut dv): (f64, f64) = (0.0, 0.0);
+        for i in 0..p.len() {
+            dx = dx.max((p.pos[i] - q.pos[i]).length());
+            dv = dv.max((p.vel[i] - q.vel[i]).length());
+        }
+        (dx, dv, particle_bits(a) == particle_bits(b))
+    };
+    straight.run_steps(100).unwrap();
+    let at_save = deviation(&straight, &resumed);
+    straight.run_steps(100).unwrap();
+    resumed.run_steps(100).unwrap();
+    let at_end = deviation(&straight, &resumed);
+    eprintln!(
+        "{OTHER_BUILD} checkpoint of {} disks resumed by the {THIS_BUILD} build against its \
+         straight run (max |dx| cm, max |dv| cm/s, bit-identical): at the save {at_save:?}, \
+         100 steps later {at_end:?}",
+        straight.particles().len()
+    );
+    assert!(at_end.0 < 1e-9 && at_end.1 < 1e-6, "{at_end:?}");
+}
 
 /// A checkpoint of a 6000-disk drum (two owner chunks, cross-chunk pairs) resumed with 1, 2
 /// and 4 threads: bit-identical to each other and to the straight run.
 #[cfg(feature = "parallel")]
 #[test]
 fn resumed_run_is_bit_identical_for_any_thread_count() {
-    let build = || {
-        let mut scene = scenes::drum_initial(6000).unwrap();
-        for d in &mut scene.disks {
-            d.pos *= 0.8;
-        }
-        scenes::build(
-            &scene,
-            scenes::production_law(),
-            VelocityVerlet::new(),
-            scene.omega,
-            scenes::DT,
-        )
-        .unwrap()
-    };
+    let build = large_drum;
     let mut straight = build();
     straight.run_steps(200).unwrap();
     let mut first = build();
@@ -819,7 +875,7 @@ fn resumed_run_is_bit_identical_for_any_thread_count() {
             let mut s = Simulation::<D2, _, _, _>::load_checkpoint(
                 &mut file.as_slice(),
                 scenes::production_law(),
-                VelocityVerlet::new(),
+                Gear6::new(),
                 NoBreakage,
             )
             .unwrap();
