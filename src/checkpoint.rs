@@ -69,7 +69,7 @@
 //! let mut file = Vec::new();
 //! first.save_checkpoint(&mut file)?;
 //! drop(first);
-//! let mut resumed = Simulation::load_checkpoint(
+//! let mut resumed = Simulation::<D2, _, _, _>::load_checkpoint(
 //!     &mut file.as_slice(),
 //!     CundallStrack::default(),
 //!     Gear6::new(),
@@ -81,7 +81,7 @@
 //!
 //! // Other parameters are refused by name.
 //! let stiffer = CundallStrack { stiffness: 2.0e7, ..CundallStrack::default() };
-//! let err = Simulation::load_checkpoint(&mut file.as_slice(), stiffer, Gear6::new(), NoBreakage)
+//! let err = Simulation::<D2, _, _, _>::load_checkpoint(&mut file.as_slice(), stiffer, Gear6::new(), NoBreakage)
 //!     .unwrap_err();
 //! assert!(matches!(err, grist::checkpoint::CheckpointError::ParameterMismatch { part: "contact law", .. }));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
