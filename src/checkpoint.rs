@@ -107,6 +107,11 @@ use std::path::Path;
 /// The first 8 bytes of every checkpoint file.
 pub const MAGIC: [u8; 8] = *b"GRISTCKP";
 /// Version of the file layout this build writes and reads.
+///
+/// postcard is not self-describing: a field added to, removed from or reordered in any
+/// type the checkpoint holds (particles, pair entries, laws, histories, integrators,
+/// breakage models, events, walls, motions) changes the layout. Bump this number with such
+/// a change, and rewrite `tests/data/checkpoint-*.ckpt` (`tests/checkpoint.rs` says how).
 pub const FORMAT_VERSION: u32 = 1;
 /// Bytes before the payload: magic, version, payload length, checksum.
 pub const HEADER_BYTES: usize = 8 + 4 + 8 + 8;

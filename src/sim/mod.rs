@@ -21,7 +21,7 @@
 mod builder;
 mod kernel;
 #[cfg(feature = "parallel")]
-pub(crate) mod owned;
+mod owned;
 
 pub use builder::{SimulationBuilder, DEFAULT_STEPS_PER_CONTACT};
 
