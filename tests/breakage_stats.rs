@@ -6,7 +6,9 @@
 
 use grist::breakage::compression::CompressionTest;
 use grist::breakage::stats::{ks_p_value, ks_statistic, ks_two_sample};
-use grist::breakage::{BreakageEvent, Fragmenter, RosinRammler, Weibull, WeibullBreakage};
+use grist::breakage::{
+    BreakageEvent, DecisionRule, Fragmenter, RosinRammler, Weibull, WeibullBreakage,
+};
 use grist::prelude::*;
 use rand::{Rng, SeedableRng};
 
@@ -176,4 +178,71 @@ fn halving_dt_leaves_breaking_forces_unchanged() {
     let p = ks_p_value(d, n_eff);
     eprintln!("dt vs dt/2: two-sample KS D = {d:.4}, p = {p:.3}");
     assert!(p > 0.01, "dt vs dt/2: D = {d}, p = {p}");
+}
+
+/// Reading (a) of the fracture rule (`DecisionRule::PerParticleMax`): a disk between two
+/// plates draws once at the larger of its two (equal) contact forces, so its breaking forces
+/// follow `P(R, F)` itself: constant `c`, not the `2 c` of two independent contact sites. A
+/// model that drew at both contacts would be off by a factor 2 (30 standard errors here).
+#[test]
+fn per_particle_rule_draws_once_at_the_largest_force() {
+    let t = CompressionTest {
+        rule: DecisionRule::PerParticleMax,
+        seed: 11,
+        ..CompressionTest::default()
+    };
+    let r = t.run(|_, _| {}).unwrap();
+    assert_eq!(r.forces.len(), t.n, "every disk broke");
+    let fit = r.fit.unwrap();
+    assert!(
+        (fit.slope_mle - 4.0).abs() < 3.0 * fit.slope_mle_se,
+        "{fit:?}"
+    );
+    let rel = 1.0 / (t.n as f64).sqrt();
+    assert!(
+        (r.fitted_c / r.strength.c - 1.0).abs() < 3.0 * rel,
+        "c per draw {} vs {}",
+        r.fitted_c,
+        r.strength.c
+    );
+    assert!(r.mass_error.abs() < 1e-13, "{}", r.mass_error);
+    // Median breaking forces: one source breaks at 2^(1/4) = 1.19 times the force of two.
+    let median = |mut f: Vec<f64>| {
+        f.sort_by(f64::total_cmp);
+        f[f.len() / 2]
+    };
+    let two = CompressionTest {
+        seed: 12,
+        ..CompressionTest::default()
+    }
+    .run(|_, _| {})
+    .unwrap();
+    let ratio = median(r.forces.clone()) / median(two.forces);
+    assert!(
+        (ratio - 2f64.powf(0.25)).abs() < 0.04,
+        "median ratio {ratio}"
+    );
+}
+
+#[test]
+fn per_particle_rule_is_independent_of_dt() {
+    let base = CompressionTest {
+        n: 1000,
+        rule: DecisionRule::PerParticleMax,
+        seed: 21,
+        ..CompressionTest::default()
+    };
+    let fine = CompressionTest {
+        steps_per_contact: 100.0,
+        seed: 22,
+        ..base
+    };
+    let a = base.run(|_, _| {}).unwrap();
+    let b = fine.run(|_, _| {}).unwrap();
+    assert!((b.dt / a.dt - 0.5).abs() < 1e-9);
+    let (mut fa, mut fb) = (a.forces.clone(), b.forces.clone());
+    let d = ks_two_sample(&mut fa, &mut fb);
+    let n_eff = (fa.len() * fb.len()) as f64 / (fa.len() + fb.len()) as f64;
+    let p = ks_p_value(d, n_eff);
+    assert!(p > 0.01, "dt vs dt/2 under reading (a): D = {d}, p = {p}");
 }

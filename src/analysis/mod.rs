@@ -7,7 +7,9 @@
 //!   order-statistics baselines (Eq. 25, 32-33), force profile along chains (Fig. 11);
 //! - [`fields`]: coarse-grained time-averaged lab-frame grid fields (Figs. 7, 12, 13);
 //! - [`fragments`]: fragment mass distribution over time (Fig. 5), fracture rate (Fig. 6);
-//! - [`observer`]: [`Observables`] samples all of section 5 from a stream of frames.
+//! - [`observer`]: [`Observables`] samples all of section 5 from a stream of frames;
+//! - [`stationarity`]: when a run's transient has died out (a two-window test on its own
+//!   series).
 //!
 //! ```
 //! use grist::analysis::{ChainParams, ForceChains, Pressures};
@@ -25,6 +27,7 @@ pub mod fields;
 pub mod fragments;
 pub mod observer;
 pub mod pressure;
+pub mod stationarity;
 pub mod stats;
 
 pub use chains::{ChainFinder, ChainParams, ChainTopology, ForceChains};
@@ -34,6 +37,7 @@ pub use fragments::{
 };
 pub use observer::{Observables, ObservablesConfig};
 pub use pressure::{PressureOptions, Pressures};
+pub use stationarity::{SeriesVerdict, StationarityTest};
 pub use stats::{
     chain_length_histogram, exponential_max_baseline, exponential_max_std, uniform_max_baseline,
     uniform_max_std, ChainProfile, ChainStatistics, ExponentialFit, ExponentialFitter, Running,

@@ -2,6 +2,7 @@
 //! statistical tests run it): many independent disks of one radius between two plane
 //! plates whose gap closes slowly; each disk's breaking force is recorded.
 
+use super::decision::DecisionRule;
 use super::stats::{fit_weibull, WeibullFit};
 use super::weibull::Weibull;
 use super::WeibullBreakage;
@@ -39,6 +40,11 @@ pub struct CompressionTest {
     pub steps_per_contact: f64,
     /// Random seed (default 1).
     pub seed: u64,
+    /// Reading of the fracture rule (default [`DecisionRule::PerContact`]: the two plate
+    /// contacts are two stress sources, so the disks' constant is `2 c`; with
+    /// [`DecisionRule::PerParticleMax`] one draw at the larger of the two equal forces,
+    /// constant `c`).
+    pub rule: DecisionRule,
 }
 
 impl Default for CompressionTest {
@@ -51,6 +57,7 @@ impl Default for CompressionTest {
             speed: 1.0,
             steps_per_contact: 50.0,
             seed: 1,
+            rule: DecisionRule::PerContact,
         }
     }
 }
@@ -68,7 +75,8 @@ pub struct CompressionResult {
     pub fit: Option<WeibullFit>,
     /// `c` per contact site estimated with the slope fixed at its expected value `b`:
     /// the maximum-likelihood `A = 1 / mean(F^b)` of the disks' law `S = A F^b`, divided by
-    /// the two contacts and `R^a`: `c = A / (2 R^a)`. Relative standard error `1 / sqrt(n)`.
+    /// the stress sources (two contacts, or one draw per disk under
+    /// [`DecisionRule::PerParticleMax`]) and `R^a`: `c = A / (2 R^a)` or `A / R^a`. Relative standard error `1 / sqrt(n)`.
     /// (With a free slope, `c` inherits the slope's error amplified by `ln F ~ 8`; see
     /// [`Self::fitted_c_free`].)
     pub fitted_c: f64,
@@ -121,7 +129,8 @@ impl CompressionTest {
         let sieve = 0.2 * r;
         let model = WeibullBreakage::paper_cgs()
             .with_strength(strength)?
-            .with_sieve(sieve)?;
+            .with_sieve(sieve)?
+            .with_rule(self.rule);
         let law = PaperLaw::default();
         let gap = 1e-6 * r;
         let v = 0.5 * self.speed;
@@ -137,7 +146,8 @@ impl CompressionTest {
             .seed(self.seed)
             .build()?;
         let m0 = sim.particles().free_mass();
-        // Force at which a disk (two contacts) survives with probability exp(-40).
+        // Force at which a disk survives with probability exp(-40) (two stress sources) or
+        // exp(-20) (one draw per disk).
         let f_max = strength.force_for_probability::<D2>(r, -(-20.0f64).exp_m1());
         let t_end = 2.0 * (gap + 1.5 * f_max / law.stiffness) / self.speed;
         let n_steps = (t_end / sim.dt()).ceil() as u64;
@@ -164,7 +174,11 @@ impl CompressionTest {
         let mass_now = sim.particles().free_mass() + sim.breakage().booked_mass();
         let fit = fit_weibull(&forces);
         let (a, b) = strength.exponents::<D2>();
-        let per_contact = |big_a: f64| big_a / (2.0 * r.powf(a));
+        let sites = match self.rule {
+            DecisionRule::PerContact => 2.0,
+            DecisionRule::PerParticleMax => 1.0,
+        };
+        let per_contact = |big_a: f64| big_a / (sites * r.powf(a));
         let fitted_c_free = fit.map_or(f64::NAN, |f| per_contact(f.scale_mle));
         let fitted_c = if forces.is_empty() {
             f64::NAN

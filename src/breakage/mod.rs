@@ -23,6 +23,7 @@
 //! described in `docs/breakage.md`.
 
 pub mod compression;
+pub mod decision;
 pub mod events;
 pub mod fragment;
 pub mod milling;
@@ -31,6 +32,7 @@ pub mod stats;
 pub mod twin;
 pub mod weibull;
 
+pub use decision::DecisionRule;
 pub use events::{
     Balance, BreakageEvent, EventLog, Fracture, Fragment, Insertion, Removal, RemovalReason, Totals,
 };

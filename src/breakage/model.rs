@@ -1,6 +1,7 @@
 //! [`WeibullBreakage`]: the paper's breakage model composed from a Weibull strength, a
 //! fragmenter, the twin transient, a sieve and an optional feed.
 
+use super::decision::{DecisionRule, ParticlePeaks};
 use super::events::{
     Balance, BreakageEvent, EventLog, Fracture, Fragment, Insertion, Removal, RemovalReason,
 };
@@ -31,7 +32,9 @@ struct Candidate<D: Dim> {
 
 /// The paper's breakage model (sections 2.2, 3, 3.1, 3.2).
 ///
-/// - **Decision** (MODEL.md section 4): every touching contact (particle pairs and walls) is
+/// - **Decision** (MODEL.md section 4; the paper's reading (b), [`DecisionRule::PerContact`],
+///   the default; [`Self::with_rule`] selects reading (a), one draw per particle at the
+///   largest force acting on it, see [`DecisionRule`]): every touching contact (particle pairs and walls) is
 ///   an independent stress source. Each contact keeps the peak normal force it reached
 ///   ([`BreakPairState::peak`]); when its force rises from `F_peak` to `F`, each breakable
 ///   partner of radius `R` breaks with the conditional probability
@@ -100,6 +103,10 @@ pub struct WeibullBreakage<D: Dim, F: Fragmenter = RosinRammler> {
     candidates: Vec<Candidate<D>>,
     /// Twin relations seeded since the last step's decision (not yet in the pair list).
     seeded: Vec<(ParticleId, ParticleId)>,
+    rule: DecisionRule,
+    /// Reading (a) only: per-particle peaks, and this step's largest force and its normal.
+    particle_peaks: ParticlePeaks,
+    load: Vec<(f64, D::Vector)>,
 }
 
 impl<D: Dim> WeibullBreakage<D, RosinRammler> {
@@ -161,6 +168,9 @@ impl<D: Dim, F: Fragmenter> WeibullBreakage<D, F> {
             failed_feed_steps: 0,
             candidates: Vec::new(),
             seeded: Vec::new(),
+            rule: DecisionRule::default(),
+            particle_peaks: ParticlePeaks::default(),
+            load: Vec::new(),
         }
     }
 
@@ -193,7 +203,24 @@ impl<D: Dim, F: Fragmenter> WeibullBreakage<D, F> {
             failed_feed_steps: self.failed_feed_steps,
             candidates: Vec::new(),
             seeded: Vec::new(),
+            rule: self.rule,
+            particle_peaks: self.particle_peaks,
+            load: Vec::new(),
         })
+    }
+
+    /// Sets the reading of the fracture rule ([`DecisionRule`]; default
+    /// [`DecisionRule::PerContact`]).
+    #[must_use]
+    pub fn with_rule(mut self, rule: DecisionRule) -> Self {
+        self.rule = rule;
+        self
+    }
+
+    /// The reading of the fracture rule in use.
+    #[must_use]
+    pub fn rule(&self) -> DecisionRule {
+        self.rule
     }
 
     /// Replaces the twin-transient parameters.
@@ -497,10 +524,90 @@ impl<D: Dim, F: Fragmenter> WeibullBreakage<D, F> {
         Ok(event)
     }
 
-    /// Draws the fracture decisions of this step (see the type's docs) into `candidates`.
+    /// Draws the fracture decisions of this step (see the type's docs and
+    /// [`DecisionRule`]) into `candidates`: one break per particle, at the largest force;
+    /// deterministic order by id.
     fn decide<L: ContactLaw<D>, I: Integrator<D>>(sim: &mut Simulation<D, L, I, Self>) {
+        sim.breakage.candidates.clear();
+        match sim.breakage.rule {
+            DecisionRule::PerContact => Self::decide_per_contact(sim),
+            DecisionRule::PerParticleMax => Self::decide_per_particle(sim),
+        }
         let model = &mut sim.breakage;
-        model.candidates.clear();
+        model.candidates.sort_by(|a, b| {
+            a.id.cmp(&b.id).then(
+                b.force
+                    .partial_cmp(&a.force)
+                    .unwrap_or(std::cmp::Ordering::Equal),
+            )
+        });
+        model.candidates.dedup_by_key(|c| c.id);
+    }
+
+    /// Reading (a): each grain's largest normal force `F_i` against its episode peak.
+    fn decide_per_particle<L: ContactLaw<D>, I: Integrator<D>>(
+        sim: &mut Simulation<D, L, I, Self>,
+    ) {
+        let model = &mut sim.breakage;
+        let p = &sim.particles;
+        let load = &mut model.load;
+        load.clear();
+        load.resize(p.len(), (0.0, D::fallback_normal()));
+        let mut raise = |a: usize, f: f64, n: D::Vector| {
+            if f > load[a].0 {
+                load[a] = (f, n);
+            }
+        };
+        for e in sim.neighbor.pairs() {
+            if e.touching && !e.state.twin && e.normal_force > 0.0 {
+                let (i, j) = (e.i as usize, e.j as usize);
+                let n = unit_or_fallback::<D>(p.pos[i] - p.pos[j]);
+                raise(i, e.normal_force, n);
+                raise(j, e.normal_force, -n);
+            }
+        }
+        for c in &sim.wall_contacts {
+            if c.normal_force > 0.0 {
+                let i = c.particle as usize;
+                let n = sim.walls[c.wall as usize]
+                    .touch(sim.time, p.pos[i], p.radius[i])
+                    .map_or_else(D::fallback_normal, |t| t.normal);
+                raise(i, c.normal_force, n);
+            }
+        }
+        model.particle_peaks.align(&p.id);
+        let strength = model.strength;
+        let rng = &mut sim.rng;
+        for (a, (peak, &(force, normal))) in model
+            .particle_peaks
+            .peaks_mut()
+            .iter_mut()
+            .zip(load.iter())
+            .enumerate()
+        {
+            if force <= 0.0 {
+                *peak = 0.0;
+                continue;
+            }
+            if force <= *peak {
+                continue;
+            }
+            if p.flags[a].is_breakable()
+                && strength.breaks_on_rise::<D, _>(p.radius[a], *peak, force, rng)
+            {
+                model.candidates.push(Candidate {
+                    id: p.id[a],
+                    force,
+                    normal,
+                });
+            }
+            *peak = force;
+        }
+    }
+
+    /// Reading (b): each contact's force against its own peak.
+    fn decide_per_contact<L: ContactLaw<D>, I: Integrator<D>>(sim: &mut Simulation<D, L, I, Self>) {
+        let model = &mut sim.breakage;
         let p = &sim.particles;
         let rng = &mut sim.rng;
         let strength = model.strength;
@@ -542,15 +649,6 @@ impl<D: Dim, F: Fragmenter> WeibullBreakage<D, F> {
             consider(&mut c.state, f, i, n, &mut model.candidates);
             c.state.peak = f;
         }
-        // One break per particle, at the largest force; deterministic order by id.
-        model.candidates.sort_by(|a, b| {
-            a.id.cmp(&b.id).then(
-                b.force
-                    .partial_cmp(&a.force)
-                    .unwrap_or(std::cmp::Ordering::Equal),
-            )
-        });
-        model.candidates.dedup_by_key(|c| c.id);
     }
 
     /// Inserts raw particles while the booked mass covers one.

@@ -124,11 +124,15 @@ impl Weibull {
         if force <= peak {
             return 0.0;
         }
-        // S(F) - S(F_peak) = c R^a (F^b - F_peak^b), with S = 0 for F_peak <= 0.
+        -(-self.risk_increment::<D>(radius, peak, force)).exp_m1()
+    }
+
+    /// `S(F) - S(F_peak) = c R^a (F^b - F_peak^b)`, with `S = 0` for `F_peak <= 0`.
+    #[inline]
+    fn risk_increment<D: Dim>(&self, radius: f64, peak: f64, force: f64) -> f64 {
         let (a, b) = self.exponents::<D>();
         let below = if peak > 0.0 { power(peak, b) } else { 0.0 };
-        let ds = self.c * power(radius, a) * (power(force, b) - below);
-        -(-ds).exp_m1()
+        self.c * power(radius, a) * (power(force, b) - below)
     }
 
     /// One decision of the time-step independent scheme: a contact whose force rises from
@@ -146,8 +150,16 @@ impl Weibull {
         if force <= peak {
             return false;
         }
-        let q = self.conditional_probability::<D>(radius, peak, force);
-        rng.random::<f64>() < q
+        let ds = self.risk_increment::<D>(radius, peak, force);
+        let u = rng.random::<f64>();
+        // q = 1 - exp(-ds) <= ds, so a draw at or above ds (all but a fraction ds of them,
+        // typically 1e-6 per rise in the mill) fails the test `u < q` without evaluating the
+        // exponential; the margin of 8 ulps covers the rounding of `exp_m1`. Same draws, same
+        // decisions as `u < conditional_probability(..)`, bit for bit.
+        if u >= ds * (1.0 + 8.0 * f64::EPSILON) {
+            return false;
+        }
+        u < -(-ds).exp_m1()
     }
 
     /// Inverse of [`Self::probability`] in `F`: the force at which a grain of `radius` fails
@@ -248,6 +260,33 @@ mod tests {
         assert!((p - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
         let w2 = Weibull::from_characteristic_force::<D2>(0.1, 5000.0, 2.0).unwrap();
         assert!((w2.c / w.c - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn breaks_on_rise_matches_the_plain_draw_bit_for_bit() {
+        // The shortcut skips exp_m1 for draws above the risk increment: it must take the
+        // same decision as `u < conditional_probability` for every draw, from certain
+        // survival (tiny risk) to near-certain failure, and consume the same draws.
+        use rand::{Rng, SeedableRng};
+        let w = Weibull::paper_cgs();
+        let mut fast = rand_pcg::Pcg64::seed_from_u64(3);
+        let mut plain = rand_pcg::Pcg64::seed_from_u64(3);
+        let mut broke = 0;
+        for k in 0..200_000 {
+            let r = 0.02 + 0.1 * (k % 97) as f64 / 97.0;
+            let peak = 100.0 * (k % 13) as f64;
+            let force = peak + 10.0 * (k % 389) as f64;
+            let a = w.breaks_on_rise::<D2, _>(r, peak, force, &mut fast);
+            let b = force > peak
+                && plain.random::<f64>() < w.conditional_probability::<D2>(r, peak, force);
+            assert_eq!(a, b, "k = {k}: r = {r}, peak = {peak}, force = {force}");
+            broke += usize::from(a);
+        }
+        assert!(
+            broke > 1000 && broke < 150_000,
+            "{broke} breaks: both regimes covered"
+        );
+        assert_eq!(fast.random::<u64>(), plain.random::<u64>());
     }
 
     #[test]

@@ -251,7 +251,7 @@ impl<D: Dim> Gear6<D> {
             (&mut self.lin[..n], &mut self.ang[..n]),
         );
         #[cfg(feature = "parallel")]
-        if n > super::PARTICLE_CHUNK {
+        if n > super::PARTICLE_CHUNK && rayon::current_num_threads() > 1 {
             use rayon::prelude::*;
             let c = super::PARTICLE_CHUNK;
             let (((x, v), w), (f, t), (im, ii), fl, (lin, ang)) = cols;
@@ -298,7 +298,7 @@ impl<D: Dim> Integrator<D> for Gear6<D> {
             (&mut self.lin[..n], &mut self.ang[..n]),
         );
         #[cfg(feature = "parallel")]
-        if n > super::PARTICLE_CHUNK {
+        if n > super::PARTICLE_CHUNK && rayon::current_num_threads() > 1 {
             use rayon::prelude::*;
             let c = super::PARTICLE_CHUNK;
             let (((x, v), w), fl, (lin, ang)) = cols;

@@ -170,7 +170,7 @@ impl<D: Dim> VelocityVerlet<D> {
             (&self.half_vel[..n], &self.half_spin[..n]),
         );
         #[cfg(feature = "parallel")]
-        if n > super::PARTICLE_CHUNK {
+        if n > super::PARTICLE_CHUNK && rayon::current_num_threads() > 1 {
             use rayon::prelude::*;
             let c = super::PARTICLE_CHUNK;
             let ((((((v, w), f), t), im), ii), fl, (hv, hw)) = cols;
@@ -227,7 +227,7 @@ impl<D: Dim> Integrator<D> for VelocityVerlet<D> {
             (&mut self.half_vel[..n], &mut self.half_spin[..n]),
         );
         #[cfg(feature = "parallel")]
-        if n > super::PARTICLE_CHUNK {
+        if n > super::PARTICLE_CHUNK && rayon::current_num_threads() > 1 {
             use rayon::prelude::*;
             let c = super::PARTICLE_CHUNK;
             let ((((((((x, v), w), f), t), im), ii), fl), (hv, hw)) = cols;

@@ -230,6 +230,9 @@ pub struct BallMill {
     /// Strength of the grains for [`Self::paper_breakage`]: the normal force (force units)
     /// at which a grain of radius 0.1 fails with probability `1 - 1/e` (Eq. 15, `z = 2`).
     pub fracture_force: f64,
+    /// Sieve radius of [`Self::paper_breakage`] (length): fragments below it are removed as
+    /// dust (the paper gives no value; default [`DEFAULT_SIEVE_RADIUS_CGS`], 0.02 cm).
+    pub sieve_radius: f64,
     /// Seed of every random choice (rim radii, grain sizes and places, the simulation's
     /// generator).
     pub seed: u64,
@@ -266,6 +269,7 @@ impl BallMill {
             backstop: true,
             min_radius: None,
             fracture_force: DEFAULT_FRACTURE_FORCE,
+            sieve_radius: DEFAULT_SIEVE_RADIUS_CGS,
             seed: 1,
         }
     }
@@ -306,6 +310,52 @@ impl BallMill {
     #[must_use]
     pub fn with_min_radius(mut self, r: f64) -> Self {
         self.min_radius = Some(r);
+        self
+    }
+    /// Sets [`Self::sieve_radius`] (length).
+    #[must_use]
+    pub fn with_sieve_radius(mut self, r: f64) -> Self {
+        self.sieve_radius = r;
+        self
+    }
+    /// Sets the grain density (mass / length^3).
+    #[must_use]
+    pub fn with_density(mut self, rho: f64) -> Self {
+        self.density = rho;
+        self
+    }
+
+    /// The same mill with every length multiplied by `lambda` (drum, rim, lifters, grains,
+    /// sieve, thickness kept) and the strength scaled so that a grain of the scaled size
+    /// fails at the scaled weight-level forces: forces on grains of the same density scale
+    /// with their weight, `lambda^2` in 2D, and the characteristic force of Eq. 15 grows
+    /// like `R^(3/4)`, so [`Self::fracture_force`] (quoted at `R = 0.1`) is multiplied by
+    /// `lambda^2 / lambda^(3/4)`. Speeds stay fractions of the (scaled) critical speed: the
+    /// flow is Froude-similar. Contact stiffness and damping are not scaled (the paper's
+    /// constants), so overlaps relative to the radius grow by `lambda`.
+    ///
+    /// ```
+    /// use grist::assemblies::ball_mill::BallMill;
+    /// let big = BallMill::section4().scaled(2.5);
+    /// assert_eq!(big.drum_radius, 10.0);
+    /// assert!((big.critical_speed() - BallMill::section4().critical_speed() / 2.5f64.sqrt()).abs() < 1e-12);
+    /// ```
+    #[must_use]
+    pub fn scaled(mut self, lambda: f64) -> Self {
+        self.drum_radius *= lambda;
+        self.lifters.height *= lambda;
+        self.lifters.width *= lambda;
+        self.lifters.particle_radius = self.lifters.particle_radius.map(|r| r * lambda);
+        self.grain_radius = match self.grain_radius {
+            RadiusDistribution::Constant(r) => RadiusDistribution::Constant(r * lambda),
+            RadiusDistribution::Uniform { min, max } => RadiusDistribution::Uniform {
+                min: min * lambda,
+                max: max * lambda,
+            },
+        };
+        self.min_radius = self.min_radius.map(|r| r * lambda);
+        self.sieve_radius *= lambda;
+        self.fracture_force *= lambda.powi(2) / lambda.powf(0.75);
         self
     }
 
@@ -352,13 +402,14 @@ impl BallMill {
             positive("min_radius", r)?;
         }
         positive("fracture_force", self.fracture_force)?;
+        positive("sieve_radius", self.sieve_radius)?;
         Ok(())
     }
 
     /// The paper's breakage model for this mill, in continuous operation (section 3.2):
     /// [`WeibullBreakage::paper_cgs`] (Eq. 15, Rosin-Rammler fragments, twin transient) with
-    /// the strength [`Self::fracture_force`], the sieve at [`DEFAULT_SIEVE_RADIUS_CGS`]
-    /// (0.02 cm) and a feed that inserts a raw grain of the largest grain radius at a free
+    /// the strength [`Self::fracture_force`], the sieve at [`Self::sieve_radius`]
+    /// (default 0.02 cm) and a feed that inserts a raw grain of the largest grain radius at a free
     /// place of the drum's inner disk (inside the lifters) whenever the sieved dust outweighs
     /// it. The scene's time step then follows the sieve radius (the stiffest fragment
     /// contacts).
@@ -389,7 +440,7 @@ impl BallMill {
         let strength = Weibull::from_characteristic_force::<D2>(0.1, self.fracture_force, 2.0)?;
         WeibullBreakage::<D2>::paper_cgs()
             .with_strength(strength)?
-            .with_milling(DEFAULT_SIEVE_RADIUS_CGS, feed)
+            .with_milling(self.sieve_radius, feed)
     }
 
     /// Builds the mill with the paper's integrator ([`Gear6`]) and no breakage.

@@ -113,6 +113,7 @@ pub struct LinePlot {
     y_range: Option<(f64, f64)>,
     series: Vec<Series>,
     size: Option<(u32, u32)>,
+    legend_outside: bool,
 }
 
 /// An axis: range, log flag, ticks.
@@ -242,7 +243,6 @@ impl Axis {
         }
     }
 }
-
 impl LinePlot {
     /// An empty plot, 640 x 480 pixels, linear axes.
     #[must_use]
@@ -295,6 +295,13 @@ impl LinePlot {
     #[must_use]
     pub fn size(mut self, width: u32, height: u32) -> Self {
         self.size = Some((width, height));
+        self
+    }
+    /// Draws the legend in a margin right of the plot area instead of inside its top-right
+    /// corner, so that it never covers data (the margin widens to the longest name).
+    #[must_use]
+    pub fn legend_outside(mut self, on: bool) -> Self {
+        self.legend_outside = on;
         self
     }
     /// Adds a series.
@@ -362,9 +369,19 @@ impl LinePlot {
             self.log_y,
             self.y_range,
         );
+        let longest = self
+            .series
+            .iter()
+            .map(|s| s.name.chars().count())
+            .max()
+            .unwrap_or(0);
         let (left, right, top, bottom) = (
             72.0,
-            16.0,
+            if self.legend_outside && longest > 0 {
+                48.0 + 6.6 * longest as f64
+            } else {
+                16.0
+            },
             if self.title.is_some() { 34.0 } else { 14.0 },
             52.0,
         );
@@ -446,12 +463,11 @@ impl LinePlot {
                 legend.push((s.name.clone(), color, s.style));
             }
         }
-        let longest = legend
-            .iter()
-            .map(|l| l.0.chars().count())
-            .max()
-            .unwrap_or(0);
-        let legend_x = (left + pw - 44.0 - 6.6 * longest as f64).max(left + 8.0);
+        let legend_x = if self.legend_outside {
+            left + pw + 8.0
+        } else {
+            (left + pw - 44.0 - 6.6 * longest as f64).max(left + 8.0)
+        };
         for (k, (name, color, style)) in legend.iter().enumerate() {
             let y = top + 16.0 + 18.0 * k as f64;
             let x = legend_x;
