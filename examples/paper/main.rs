@@ -1,0 +1,372 @@
+//! The paper's study (Buchholtz, Freund & Pöschel 2000, sections 4 and 5) reproduced at its
+//! protocol: one command per figure.
+//!
+//! ```text
+//! cargo run --release --example paper -- fig6            # run fig6's tasks, then draw it
+//! cargo run --release --example paper -- fig6 --quick    # minutes: same analysis, labelled QUICK
+//! cargo run --release --example paper -- plan fig6       # list the tasks (Slurm array indices)
+//! cargo run --release --example paper -- run-task fig6 --index 3
+//! cargo run --release --example paper -- collect all     # redraw every figure from data/paper
+//! cargo run --release --example paper -- --help
+//! ```
+//!
+//! Every task is one mill run keyed by its parameters and seed; its small results (JSON, CSV)
+//! go into `data/paper/<key>/`. A rerun skips finished tasks (their `result.json` exists) and
+//! starts a killed one again. Tasks run side by side, one core each. See
+//! `docs/paper-reproduction.md`.
+
+mod collect;
+mod study;
+mod task;
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command as Proc, Stdio};
+use std::time::{Duration, Instant};
+use study::{Study, TaskSpec};
+
+const USAGE: &str = "\
+Usage: cargo run --release --example paper -- [COMMAND] STUDY [OPTIONS]
+
+Reproduces the figures of Buchholtz, Freund & Poeschel (2000), sections 4 and 5, at the
+paper's protocol (a transient shown stationary by a test on the run's own series, then
+10 s measured per speed). Each task is one mill run; results go to DATA/<task key>/.
+
+Commands:
+  STUDY                run the study's unfinished tasks, then draw its figures (default)
+  plan STUDY           list the tasks: index, key, status (done / running / todo)
+  run STUDY            run the unfinished tasks, do not draw
+  run-task STUDY       run one task: --index I (a Slurm array index)
+  collect STUDY        draw the figures and tables from the finished tasks
+
+Studies:
+  fig4 fig5 fig6 fig7  section 4 (breakage mill); section4 = all four
+  fig9 fig10 fig11 fig12 fig13   section 5 (force chains); section5 = all five
+  all                  both sections
+  sensitivity          the parameters the paper leaves open (quick protocol)
+  rule                 the two readings of the fracture rule (quick protocol)
+  smoke                three tiny tasks (CI)
+
+Options:
+  --quick              quick protocol (0.3-0.6 s relaxation, 0.5 s measured; pictures
+                       labelled QUICK)
+  --data DIR           task folders (default data/paper)
+  --figures DIR        figures and tables (default docs/img/paper, with --quick
+                       target/paper/quick)
+  --jobs N             tasks side by side (default: the number of cores)
+  --index I            the task of run-task
+  -h, --help           print this help and exit
+
+Progress goes to stderr; one JSON summary line to stdout. Exit code 2 on bad options.
+";
+
+#[derive(Clone, Debug, PartialEq)]
+enum Action {
+    Full,
+    Plan,
+    Run,
+    RunTask(usize),
+    Collect,
+}
+
+#[derive(Clone, Debug)]
+struct Opts {
+    action: Action,
+    study: Study,
+    quick: bool,
+    data: PathBuf,
+    figures: PathBuf,
+    jobs: usize,
+}
+
+fn bad(msg: impl std::fmt::Display) -> ! {
+    eprintln!("error: {msg}\n\n{USAGE}");
+    std::process::exit(2);
+}
+
+fn parse(args: &[String]) -> Opts {
+    let mut action = None;
+    let mut study = None;
+    let mut quick = false;
+    let mut data = PathBuf::from("data/paper");
+    let mut figures = None;
+    let mut jobs = std::thread::available_parallelism().map_or(1, usize::from);
+    let mut index = None;
+    let mut k = 0;
+    while k < args.len() {
+        let a = args[k].as_str();
+        let (name, inline) = match a.split_once('=') {
+            Some((n, v)) if n.starts_with("--") => (n, Some(v.to_string())),
+            _ => (a, None),
+        };
+        let value = |k: &mut usize| -> String {
+            if let Some(v) = inline.clone() {
+                return v;
+            }
+            *k += 1;
+            match args.get(*k) {
+                Some(v) if !v.starts_with("--") => v.clone(),
+                _ => bad(format!("option `{name}` needs a value")),
+            }
+        };
+        match name {
+            "-h" | "--help" => {
+                print!("{USAGE}");
+                std::process::exit(0);
+            }
+            "--quick" => quick = true,
+            "--data" => data = PathBuf::from(value(&mut k)),
+            "--figures" => figures = Some(PathBuf::from(value(&mut k))),
+            "--jobs" => {
+                let v = value(&mut k);
+                jobs = v
+                    .parse()
+                    .ok()
+                    .filter(|n| (1..=256).contains(n))
+                    .unwrap_or_else(|| bad(format!("invalid `--jobs {v}`: expected 1 to 256")));
+            }
+            "--index" => {
+                let v = value(&mut k);
+                index = Some(v.parse::<usize>().unwrap_or_else(|_| {
+                    bad(format!("invalid `--index {v}`: expected an integer >= 0"))
+                }));
+            }
+            s if s.starts_with('-') => bad(format!("unknown option `{a}`")),
+            "plan" | "run" | "run-task" | "collect" if action.is_none() && study.is_none() => {
+                action = Some(name.to_string());
+            }
+            s => match (study, Study::parse(s)) {
+                (None, Some(st)) => study = Some(st),
+                _ => bad(format!("unknown study or command `{s}`")),
+            },
+        }
+        k += 1;
+    }
+    let study = study.unwrap_or_else(|| bad("no study given (e.g. fig6, section5, all)"));
+    let action = match action.as_deref() {
+        None => Action::Full,
+        Some("plan") => Action::Plan,
+        Some("run") => Action::Run,
+        Some("collect") => Action::Collect,
+        Some(_) => Action::RunTask(index.unwrap_or_else(|| bad("run-task needs --index I"))),
+    };
+    if let (Action::RunTask(i), n) = (&action, study.tasks(quick).len()) {
+        if *i >= n {
+            bad(format!(
+                "--index {i} is out of range: {} has {n} tasks (0 to {})",
+                study.name(),
+                n - 1
+            ));
+        }
+    }
+    let figures = figures.unwrap_or_else(|| {
+        PathBuf::from(if quick {
+            "target/paper/quick"
+        } else {
+            "docs/img/paper"
+        })
+    });
+    Opts {
+        action,
+        study,
+        quick,
+        data,
+        figures,
+        jobs,
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let opts = parse(&args);
+    let tasks = opts.study.tasks(opts.quick);
+    let result = match &opts.action {
+        Action::Plan => {
+            plan(&opts, &tasks);
+            Ok(format!(
+                "{{\"example\":\"paper\",\"action\":\"plan\",\"study\":\"{}\",\"tasks\":{}}}",
+                opts.study.name(),
+                tasks.len()
+            ))
+        }
+        Action::RunTask(i) => run_one(&opts, &tasks[*i]),
+        Action::Run => run_all(&opts, &tasks),
+        Action::Collect => collect::collect(&opts.study, opts.quick, &opts.data, &opts.figures),
+        Action::Full => run_all(&opts, &tasks)
+            .and_then(|_| collect::collect(&opts.study, opts.quick, &opts.data, &opts.figures)),
+    };
+    match result {
+        Ok(json) => println!("{json}"),
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    }
+}
+
+fn status(data: &Path, t: &TaskSpec) -> &'static str {
+    let dir = data.join(t.key());
+    if dir.join("result.json").exists() {
+        "done"
+    } else if dir.join("progress.json").exists() {
+        "started"
+    } else {
+        "todo"
+    }
+}
+
+fn plan(opts: &Opts, tasks: &[TaskSpec]) {
+    for (i, t) in tasks.iter().enumerate() {
+        eprintln!("{i:3}  {:7}  {}", status(&opts.data, t), t.key());
+    }
+}
+
+/// Runs one task in this process (skips it when finished): the `run-task` command, and
+/// what `run` spawns per task.
+fn run_one(opts: &Opts, t: &TaskSpec) -> task::Res<String> {
+    let dir = opts.data.join(t.key());
+    let done = dir.join("result.json").exists();
+    if !done {
+        std::fs::create_dir_all(&dir)?;
+        std::fs::write(
+            dir.join("spec.json"),
+            serde_json::to_string_pretty(t)? + "\n",
+        )?;
+        let start = Instant::now();
+        let progress_file = dir.join("progress.json");
+        task::run(t, &dir, |sim_t, planned, phase| {
+            let wall = start.elapsed().as_secs_f64();
+            let frac = (sim_t / planned).min(1.0);
+            let eta = if frac > 0.0 {
+                wall * (1.0 - frac) / frac
+            } else {
+                f64::NAN
+            };
+            let _ = std::fs::write(
+                &progress_file,
+                format!(
+                    "{{\"phase\":\"{phase}\",\"t\":{sim_t},\"planned\":{planned},\
+                     \"wall\":{wall:.1},\"eta\":{eta:.0}}}\n"
+                ),
+            );
+            eprintln!(
+                "  {}: {phase} t = {sim_t:.3} of ~{planned:.2} s, {wall:.0} s wall, ETA {eta:.0} s",
+                t.key()
+            );
+        })?;
+        let _ = std::fs::remove_file(&progress_file);
+    }
+    Ok(format!(
+        "{{\"example\":\"paper\",\"action\":\"run-task\",\"task\":\"{}\",\"reused\":{done}}}",
+        t.key()
+    ))
+}
+
+/// Runs the unfinished tasks, `--jobs` at a time, each in a child process of this example
+/// (`run-task`, one thread), and prints one progress line every few seconds.
+fn run_all(opts: &Opts, tasks: &[TaskSpec]) -> task::Res<String> {
+    let exe = std::env::current_exe()?;
+    let todo: Vec<usize> = (0..tasks.len())
+        .filter(|&i| status(&opts.data, &tasks[i]) != "done")
+        .collect();
+    let reused = tasks.len() - todo.len();
+    eprintln!(
+        "paper {}: {} tasks, {reused} finished earlier, {} to run on {} cores",
+        opts.study.name(),
+        tasks.len(),
+        todo.len(),
+        opts.jobs
+    );
+    let start = Instant::now();
+    let mut queue = todo.into_iter();
+    let mut running: Vec<(usize, Child)> = Vec::new();
+    let mut failed = Vec::new();
+    let mut last = Instant::now();
+    loop {
+        while running.len() < opts.jobs {
+            let Some(i) = queue.next() else { break };
+            let dir = opts.data.join(tasks[i].key());
+            std::fs::create_dir_all(&dir)?;
+            let log = std::fs::File::create(dir.join("log.txt"))?;
+            let mut cmd = Proc::new(&exe);
+            cmd.arg("run-task")
+                .arg(opts.study.name())
+                .arg("--index")
+                .arg(i.to_string())
+                .arg("--data")
+                .arg(&opts.data)
+                .env("RAYON_NUM_THREADS", "1")
+                .stdout(Stdio::null())
+                .stderr(log);
+            if opts.quick {
+                cmd.arg("--quick");
+            }
+            running.push((i, cmd.spawn()?));
+        }
+        if running.is_empty() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(200));
+        let mut k = 0;
+        while k < running.len() {
+            if let Some(st) = running[k].1.try_wait()? {
+                let (i, _) = running.remove(k);
+                if st.success() {
+                    eprintln!(
+                        "  done: {} ({:.0} s)",
+                        tasks[i].key(),
+                        start.elapsed().as_secs_f64()
+                    );
+                } else {
+                    eprintln!(
+                        "  FAILED: {} (see {})",
+                        tasks[i].key(),
+                        opts.data.join(tasks[i].key()).join("log.txt").display()
+                    );
+                    failed.push(tasks[i].key());
+                }
+            } else {
+                k += 1;
+            }
+        }
+        if last.elapsed() >= Duration::from_secs(10) && !running.is_empty() {
+            last = Instant::now();
+            let mut line = format!("  {:.0} s:", start.elapsed().as_secs_f64());
+            for (i, _) in &running {
+                let p =
+                    std::fs::read_to_string(opts.data.join(tasks[*i].key()).join("progress.json"))
+                        .ok()
+                        .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok());
+                let (t, planned, eta) = p.map_or((0.0, 0.0, f64::NAN), |v| {
+                    (
+                        v["t"].as_f64().unwrap_or(0.0),
+                        v["planned"].as_f64().unwrap_or(0.0),
+                        v["eta"].as_f64().unwrap_or(f64::NAN),
+                    )
+                });
+                let _ = write!(
+                    line,
+                    " [{} {:.0} % ETA {:.0} s]",
+                    tasks[*i].key(),
+                    100.0 * t / planned.max(1e-9),
+                    eta
+                );
+            }
+            let left = queue.len();
+            let _ = write!(line, " + {left} queued");
+            eprintln!("{line}");
+            let _ = std::io::stderr().flush();
+        }
+    }
+    if !failed.is_empty() {
+        return Err(format!("{} task(s) failed: {}", failed.len(), failed.join(", ")).into());
+    }
+    Ok(format!(
+        "{{\"example\":\"paper\",\"action\":\"run\",\"study\":\"{}\",\"tasks\":{},\"reused\":{reused},\"wall_seconds\":{:.1}}}",
+        opts.study.name(),
+        tasks.len(),
+        start.elapsed().as_secs_f64()
+    ))
+}
+
+use std::fmt::Write as _;
