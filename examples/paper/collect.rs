@@ -43,8 +43,14 @@ pub fn load(data: &Path, specs: &[TaskSpec]) -> Res<(Vec<Done>, Vec<String>)> {
         let dir = data.join(s.key());
         match std::fs::read_to_string(dir.join("result.json")) {
             Ok(text) => {
-                let result: TaskResult = serde_json::from_str(&text)
-                    .map_err(|e| format!("{}: {e}", dir.join("result.json").display()))?;
+                let Ok(result) = serde_json::from_str::<TaskResult>(&text) else {
+                    missing.push(format!("{} (unreadable or stale result.json)", s.key()));
+                    continue;
+                };
+                if result.spec != *s {
+                    missing.push(format!("{} (stale: another runner version)", s.key()));
+                    continue;
+                }
                 let timing = std::fs::read_to_string(dir.join("timing.json"))
                     .ok()
                     .and_then(|t| serde_json::from_str(&t).ok());
@@ -621,7 +627,7 @@ fn fig10(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> 
     for (a, who) in PAPER_A {
         pmax = pmax.series(
             Series::line(
-                format!("Eq. 33, paper's a = {a} ({who})"),
+                format!("Eq. 33, paper's a = {a:e} ({who})"),
                 ls.clone(),
                 ls.iter()
                     .map(|&x| exponential_max_baseline(x as usize, a, 1000.0))
@@ -841,10 +847,10 @@ fn statements(done: &[Done]) -> String {
         let c: Vec<f64> = f5.iter().map(|d| d.result.chain_contrast_max).collect();
         let _ = writeln!(
             s,
-            "| Sec. 5: chain pressure \"up to 100 times larger than the average pressure of the neighbouring grains not belonging to a force chain\" | largest ratio {} (99th percentile {}) | {} |",
+            "| Sec. 5: chain pressure \"up to 100 times larger than the average pressure of the neighbouring grains not belonging to a force chain\" | 99th percentile of the ratio {} (largest {}) | {} |",
+            f5.iter().map(|d| format!("{:.0}", d.result.chain_contrast_p99)).collect::<Vec<_>>().join(" / "),
             c.iter().map(|x| format!("{x:.0}")).collect::<Vec<_>>().join(" / "),
-            f5.iter().map(|d| format!("{:.1}", d.result.chain_contrast_p99)).collect::<Vec<_>>().join(" / "),
-            yes(c.iter().any(|&x| (30.0..=300.0).contains(&x)))
+            yes(f5.iter().any(|d| (30.0..=300.0).contains(&d.result.chain_contrast_p99)))
         );
         let longest: Vec<f64> = f5
             .iter()

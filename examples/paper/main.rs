@@ -34,7 +34,8 @@ paper's protocol (a transient shown stationary by a test on the run's own series
 
 Commands:
   STUDY                run the study's unfinished tasks, then draw its figures (default)
-  plan STUDY           list the tasks: index, key, status (done / running / todo)
+  plan STUDY           list the tasks: index, key, status (done, started, stale: done
+                       by another runner version, todo)
   run STUDY            run the unfinished tasks, do not draw
   run-task STUDY       run one task: --index I (a Slurm array index)
   collect STUDY        draw the figures and tables from the finished tasks
@@ -204,10 +205,22 @@ fn main() {
     }
 }
 
+/// Whether the task's folder holds a finished result of this very spec (same parameters and
+/// [`study::TASK_VERSION`]).
+fn finished(data: &Path, t: &TaskSpec) -> bool {
+    std::fs::read_to_string(data.join(t.key()).join("result.json"))
+        .ok()
+        .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
+        .and_then(|v| serde_json::from_value::<TaskSpec>(v["spec"].clone()).ok())
+        .is_some_and(|s| s == *t)
+}
+
 fn status(data: &Path, t: &TaskSpec) -> &'static str {
     let dir = data.join(t.key());
-    if dir.join("result.json").exists() {
+    if finished(data, t) {
         "done"
+    } else if dir.join("result.json").exists() {
+        "stale"
     } else if dir.join("progress.json").exists() {
         "started"
     } else {
@@ -225,8 +238,9 @@ fn plan(opts: &Opts, tasks: &[TaskSpec]) {
 /// what `run` spawns per task.
 fn run_one(opts: &Opts, t: &TaskSpec) -> task::Res<String> {
     let dir = opts.data.join(t.key());
-    let done = dir.join("result.json").exists();
+    let done = finished(&opts.data, t);
     if !done {
+        let _ = std::fs::remove_file(dir.join("result.json"));
         std::fs::create_dir_all(&dir)?;
         std::fs::write(
             dir.join("spec.json"),

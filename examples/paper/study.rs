@@ -133,6 +133,10 @@ impl Protocol {
     };
 }
 
+/// Version of what a task computes: a finished task of another version is stale and runs
+/// again (bump it whenever a change to the runner changes a task's results).
+pub const TASK_VERSION: u32 = 2;
+
 /// One run: a mill variant at one speed, seed and fracture rule, under a protocol.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TaskSpec {
@@ -146,6 +150,8 @@ pub struct TaskSpec {
     pub rule: String,
     /// Relaxation and measurement.
     pub protocol: ProtocolKind,
+    /// [`TASK_VERSION`] of the runner that ran it.
+    pub version: u32,
 }
 
 impl TaskSpec {
@@ -156,6 +162,7 @@ impl TaskSpec {
             seed: 1,
             rule: rule.name().to_string(),
             protocol,
+            version: TASK_VERSION,
         }
     }
 
@@ -342,6 +349,9 @@ impl Study {
                 // Section 4: the 4 cm drum at the paper's Hz read for M = 4 cm (0.2, 0.4,
                 // 0.5, 1.0 n_c) and beyond; the same mill scaled to M = 10 cm (Froude-similar,
                 // `x2.5`) at the Hz read for M = 10 cm; the grains' weight; the strength.
+                for s in section4_speeds() {
+                    v.push(TaskSpec::new("s4+x2.5", s, contact, q));
+                }
                 let m4: Vec<f64> = SECTION4_HZ
                     .iter()
                     .map(|&h| round3(hz_to_fraction(h, 4.0)))
@@ -349,11 +359,8 @@ impl Study {
                 for s in m4.iter().copied().chain([1.6]) {
                     v.push(TaskSpec::new("s4", s, contact, q));
                 }
-                for s in section4_speeds() {
-                    v.push(TaskSpec::new("s4+x2.5", s, contact, q));
-                }
                 for mill in ["s4+rho1.25", "s4+F100000"] {
-                    for s in [0.2, 0.5, 1.0, 1.6] {
+                    for s in [0.5, 1.0] {
                         v.push(TaskSpec::new(mill, s, contact, q));
                     }
                 }

@@ -90,8 +90,9 @@ pub struct TaskResult {
     /// Relaxation actually used (s) and whether the stationarity test passed in it.
     pub relax_time: f64,
     pub stationary: bool,
-    /// Largest z of the stationarity test at the end of the relaxation, per series
-    /// (fractures, particles, power).
+    /// Largest z (window difference or trend, 0 where the relative floor passed) of the
+    /// stationarity test at the end of the relaxation, per series (fractures, particles,
+    /// power).
     pub stationarity_z: [f64; 3],
     pub measured_time: f64,
     pub fractures: u64,
@@ -364,7 +365,13 @@ fn drive<I: Integrator<D2>, B: Book>(
             let refs: Vec<&[f64]> = series.iter().map(Vec::as_slice).collect();
             if let Some(v) = test.all(&refs) {
                 for (z, v) in verdict_z.iter_mut().zip(&v) {
-                    *z = if v.relative <= 0.02 { 0.0 } else { v.z };
+                    let windows = if v.relative <= 0.02 { 0.0 } else { v.z };
+                    let trend = if v.trend_relative <= 0.02 {
+                        0.0
+                    } else {
+                        v.trend_z
+                    };
+                    *z = windows.max(trend);
                 }
                 if v.iter().all(|v| v.stationary) {
                     stationary = true;

@@ -9,6 +9,12 @@
 //! such as a particle count that changes by one grain at a time). A run is stationary when
 //! every series is.
 //!
+//! A window comparison alone misses a steady climb whose early blocks are noisy (the
+//! spread of the windows then hides the difference), so a series must also show no
+//! significant linear trend over the last `2 w` blocks: the least-squares slope must lie
+//! within `z` of its standard errors, or change the series by less than the relative
+//! tolerance over the `2 w` blocks.
+//!
 //! The standard errors treat the block means as independent, which holds when a block is
 //! longer than the series' correlation time (for the mill, a block of 0.1 s holds a few
 //! lifter passages). A slow drift over both windows, `d` per block, shifts the later mean by
@@ -46,6 +52,11 @@ pub struct SeriesVerdict {
     pub z: f64,
     /// `|later - earlier| / max(|earlier|, |later|)` (0 when both are 0).
     pub relative: f64,
+    /// Least-squares slope over the `2 w` blocks in its standard errors (infinite for an
+    /// exact non-zero trend, 0 for none).
+    pub trend_z: f64,
+    /// The fitted change over the `2 w` blocks relative to the mean magnitude.
+    pub trend_relative: f64,
     /// Whether the series passed.
     pub stationary: bool,
 }
@@ -98,12 +109,17 @@ impl StationarityTest {
         let scale = m1.abs().max(m2.abs());
         let relative = if scale > 0.0 { diff / scale } else { 0.0 };
         let finite = m1.is_finite() && m2.is_finite();
+        let (trend_z, trend_relative) = trend(tail);
+        let windows = z <= self.z || relative <= self.rel_tol;
+        let sloped = trend_z <= self.z || trend_relative <= self.rel_tol;
         Some(SeriesVerdict {
             earlier: m1,
             later: m2,
             z,
             relative,
-            stationary: finite && (z <= self.z || relative <= self.rel_tol),
+            trend_z,
+            trend_relative,
+            stationary: finite && windows && sloped,
         })
     }
 
@@ -113,6 +129,34 @@ impl StationarityTest {
     pub fn all(&self, series: &[&[f64]]) -> Option<Vec<SeriesVerdict>> {
         series.iter().map(|s| self.series(s)).collect()
     }
+}
+
+/// Least-squares slope of `y` against its index: `(|slope| / se, |slope| (n - 1) / mean|y|)`.
+fn trend(y: &[f64]) -> (f64, f64) {
+    let n = y.len() as f64;
+    let mx = (n - 1.0) / 2.0;
+    let my = y.iter().sum::<f64>() / n;
+    let sxx: f64 = (0..y.len()).map(|k| (k as f64 - mx).powi(2)).sum();
+    let sxy: f64 = y
+        .iter()
+        .enumerate()
+        .map(|(k, v)| (k as f64 - mx) * (v - my))
+        .sum();
+    let slope = sxy / sxx;
+    let rss: f64 = y
+        .iter()
+        .enumerate()
+        .map(|(k, v)| (v - my - slope * (k as f64 - mx)).powi(2))
+        .sum();
+    let se = (rss / (n - 2.0) / sxx).sqrt();
+    let z = if slope == 0.0 { 0.0 } else { slope.abs() / se };
+    let scale = y.iter().map(|v| v.abs()).sum::<f64>() / n;
+    let rel = if scale > 0.0 {
+        slope.abs() * (n - 1.0) / scale
+    } else {
+        0.0
+    };
+    (z, rel)
 }
 
 fn mean_var(x: &[f64]) -> (f64, f64) {
@@ -140,8 +184,10 @@ mod tests {
 
     #[test]
     fn stationary_noise_passes_at_the_nominal_rate() {
-        // With z = 2 about 95 % of stationary Gaussian series pass (the t-distribution with
-        // 8 degrees of freedom makes it 92 %); 400 seeds give a binomial spread of 1.4 %.
+        // Each of the two criteria alone passes about 92 % of stationary Gaussian series at
+        // z = 2 (t-distributions with 8 degrees of freedom); together, correlated, about
+        // 85 %. 400 seeds give a binomial spread of 1.8 %: the band is +-3 spreads. A test
+        // that ignored the noise (z -> 0) or never rejected would fall outside.
         let test = StationarityTest::new(5, 2.0, 0.0).unwrap();
         let passed = (0..400)
             .filter(|&s| {
@@ -150,7 +196,7 @@ mod tests {
                     .stationary
             })
             .count();
-        assert!((350..=385).contains(&passed), "{passed} of 400 passed");
+        assert!((318..=362).contains(&passed), "{passed} of 400 passed");
     }
 
     #[test]
@@ -167,6 +213,24 @@ mod tests {
             })
             .count();
         assert!(failed >= 195, "{failed} of 200 drifting series caught");
+    }
+
+    #[test]
+    fn a_noisy_climb_fails_on_its_trend() {
+        // The mill's drawn power during the speed ramp (erg/s, blocks of 0.05 s): the
+        // window means differ by only 1.7 of their standard errors, the trend by 4.8.
+        let test = StationarityTest::new(3, 2.0, 0.02).unwrap();
+        let power = [
+            342_571.0,
+            1_278_985.0,
+            588_112.0,
+            952_057.0,
+            1_396_992.0,
+            1_842_903.0,
+        ];
+        let v = test.series(&power).unwrap();
+        assert!(v.z < 2.0, "{v:?}");
+        assert!(v.trend_z > 2.0 && !v.stationary, "{v:?}");
     }
 
     #[test]

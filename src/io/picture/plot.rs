@@ -378,7 +378,7 @@ impl LinePlot {
         let (left, right, top, bottom) = (
             72.0,
             if self.legend_outside && longest > 0 {
-                48.0 + 6.6 * longest as f64
+                56.0 + 7.8 * longest as f64
             } else {
                 16.0
             },
