@@ -2,8 +2,8 @@
 //! anything: `paper collect STUDY`.
 
 use crate::study::{
-    section4_speeds, section5_speeds, Study, TaskSpec, SECTION4_HZ, SECTION4_PAPER_DRUM,
-    SECTION5_OMEGA,
+    hz_to_fraction, section4_speeds, section5_speeds, Study, TaskSpec, SECTION4_HZ, SECTION4_MILL,
+    SECTION4_PAPER_DRUM, SECTION5_MILL, SECTION5_OMEGA,
 };
 use crate::task::{Res, TaskResult, Timing, GRID_CELLS};
 use glam::DVec2;
@@ -287,14 +287,14 @@ fn omega_title(speed: f64) -> String {
 fn section4(done: &[Done]) -> Vec<&Done> {
     section4_speeds()
         .iter()
-        .filter_map(|&s| find(done, "s4", s))
+        .filter_map(|&s| find(done, SECTION4_MILL, s))
         .collect()
 }
 
 fn section5(done: &[Done]) -> Vec<&Done> {
     section5_speeds()
         .iter()
-        .filter_map(|&s| find(done, "s5", s))
+        .filter_map(|&s| find(done, SECTION5_MILL, s))
         .collect()
 }
 
@@ -386,7 +386,10 @@ fn fig5(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> R
 }
 
 fn fig6(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> Res<()> {
-    let mut s4: Vec<&Done> = done.iter().filter(|d| d.result.spec.mill == "s4").collect();
+    let mut s4: Vec<&Done> = done
+        .iter()
+        .filter(|d| d.result.spec.mill == SECTION4_MILL)
+        .collect();
     if s4.is_empty() {
         return Ok(());
     }
@@ -752,14 +755,63 @@ fn tables(study: &Study, done: &[Done], quick: bool) -> String {
         );
     }
     s.push('\n');
-    s.push_str(&statements(done));
+    if *study == Study::Sensitivity {
+        s.push_str(&sensitivity(done));
+    } else {
+        let scan = done
+            .iter()
+            .filter(|d| d.result.spec.mill == SECTION4_MILL)
+            .collect();
+        s.push_str(&statements(scan, section4(done), section5(done)));
+    }
+    s
+}
+
+/// One statements table per mill variant of the sensitivity study, each read with the
+/// speeds its drum radius gives the paper's Hz.
+fn sensitivity(done: &[Done]) -> String {
+    let mut mills: Vec<&str> = done.iter().map(|d| d.result.spec.mill.as_str()).collect();
+    mills.dedup();
+    let mut s = String::new();
+    for mill in mills {
+        let tasks: Vec<&Done> = done.iter().filter(|d| d.result.spec.mill == mill).collect();
+        let scan: Vec<&Done> = tasks
+            .iter()
+            .copied()
+            .filter(|d| d.result.breakage)
+            .collect();
+        let m = tasks[0].result.drum_radius;
+        let _ = writeln!(s, "### `{mill}` (M = {m} cm)\n");
+        let hz: Vec<f64> = SECTION4_HZ
+            .iter()
+            .map(|&h| (hz_to_fraction(h, m) * 1000.0).round() / 1000.0)
+            .collect();
+        let f4: Vec<&Done> = hz.iter().filter_map(|&x| find(done, mill, x)).collect();
+        let f5: Vec<&Done> = section5_speeds()
+            .iter()
+            .filter_map(|&x| find(done, mill, x))
+            .collect();
+        if mill.starts_with("s4") {
+            let _ = writeln!(
+                s,
+                "The paper's 0.5, 1.0, 1.25, 2.5 Hz are {} n_c in this drum.\n",
+                hz.iter()
+                    .map(|x| format!("{x:.3}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        s.push_str(&statements(scan, f4, f5));
+        s.push('\n');
+    }
     s
 }
 
 /// The paper's statements against the finished tasks (only those whose tasks exist).
-fn statements(done: &[Done]) -> String {
+/// `scan`: a section-4 mill's speed scan (Fig. 6); `f4`: the same mill at the four speeds
+/// of Figs. 4 and 7; `f5`: a section-5 mill at `Omega_I..III`.
+fn statements(mut s4: Vec<&Done>, f4: Vec<&Done>, f5: Vec<&Done>) -> String {
     let mut s = String::from("| the paper says | we measure | verdict |\n|---|---|---|\n");
-    let mut s4: Vec<&Done> = done.iter().filter(|d| d.result.spec.mill == "s4").collect();
     s4.sort_by(|a, b| a.result.spec.speed.total_cmp(&b.result.spec.speed));
     if s4.len() >= 3 {
         let best = s4
@@ -791,7 +843,6 @@ fn statements(done: &[Done]) -> String {
             yes(flo < 0.3 && fhi < 0.3)
         );
     }
-    let f4 = section4(done);
     if f4.len() == 4 {
         let p: Vec<f64> = f4.iter().map(|d| d.result.max_force_p99).collect();
         let k = (0..4).max_by(|&a, &b| p[a].total_cmp(&p[b])).unwrap_or(0);
@@ -833,7 +884,6 @@ fn statements(done: &[Done]) -> String {
             yes(n.iter().all(|&x| (700.0..=1300.0).contains(&x)))
         );
     }
-    let f5 = section5(done);
     if f5.len() == 3 {
         for (k, (a_paper, who)) in PAPER_A.iter().enumerate() {
             let a = f5[k].result.fitted_a.unwrap_or(f64::NAN);

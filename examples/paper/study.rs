@@ -15,6 +15,12 @@ pub const SECTION5_OMEGA: [f64; 3] = [2.0, 10.0, 19.0];
 /// under which the paper's section-4 statements hold (docs/paper-reproduction.md).
 pub const SECTION4_PAPER_DRUM: f64 = 10.0;
 
+/// The mill of the section-4 figures (see [`mill_variant`]): the section-4 mill scaled to the
+/// drum radius [`SECTION4_PAPER_DRUM`] (10 cm: grains 0.125-0.275 cm, about 930 of them).
+pub const SECTION4_MILL: &str = "s4+x2.5";
+/// The mill of the section-5 figures: the paper's (M = 4 cm, 800 grains).
+pub const SECTION5_MILL: &str = "s5";
+
 /// `n / n_c` of a speed in rotations per second for a drum of radius `m` (cm).
 pub fn hz_to_fraction(hz: f64, m: f64) -> f64 {
     hz / ((981.0 / m).sqrt() / TAU)
@@ -313,7 +319,7 @@ impl Study {
             v.extend(
                 speeds
                     .into_iter()
-                    .map(|s| TaskSpec::new("s4", s, contact, p)),
+                    .map(|s| TaskSpec::new(SECTION4_MILL, s, contact, p)),
             );
         };
         match self {
@@ -323,7 +329,7 @@ impl Study {
                 v.extend(
                     section5_speeds()
                         .into_iter()
-                        .map(|s| TaskSpec::new("s5", s, contact, p)),
+                        .map(|s| TaskSpec::new(SECTION5_MILL, s, contact, p)),
                 );
             }
             Self::All => {
@@ -333,7 +339,7 @@ impl Study {
             Self::Rule => {
                 for s in section4_speeds() {
                     for r in [DecisionRule::PerContact, DecisionRule::PerParticleMax] {
-                        v.push(TaskSpec::new("s4", s, r, ProtocolKind::Quick));
+                        v.push(TaskSpec::new(SECTION4_MILL, s, r, ProtocolKind::Quick));
                     }
                 }
             }
@@ -367,9 +373,9 @@ impl Study {
             }
             Self::Smoke => {
                 let s = ProtocolKind::Smoke;
-                v.push(TaskSpec::new("s5", 0.64, contact, s));
-                v.push(TaskSpec::new("s5", 1.21, contact, s));
-                v.push(TaskSpec::new("s4", 0.64, contact, s));
+                v.push(TaskSpec::new(SECTION5_MILL, 0.64, contact, s));
+                v.push(TaskSpec::new(SECTION5_MILL, 1.21, contact, s));
+                v.push(TaskSpec::new(SECTION4_MILL, 0.64, contact, s));
             }
         }
         v
