@@ -3,7 +3,7 @@
 
 use crate::study::{
     hz_to_fraction, section4_speeds, section5_speeds, Study, TaskSpec, SECTION4_HZ, SECTION4_MILL,
-    SECTION4_PAPER_DRUM, SECTION5_MILL, SECTION5_OMEGA,
+    SECTION5_MILL, SECTION5_OMEGA,
 };
 use crate::task::{Res, TaskResult, Timing, GRID_CELLS};
 use glam::DVec2;
@@ -140,6 +140,15 @@ fn label(quick: bool) -> &'static str {
     }
 }
 
+/// Snapshot and map titles lead with QUICK, so that it survives a narrow picture.
+fn lead(quick: bool) -> &'static str {
+    if quick {
+        "QUICK "
+    } else {
+        ""
+    }
+}
+
 /// The grid of a task's maps.
 fn grid_of(r: &TaskResult) -> Res<Grid> {
     Ok(Grid::around([0.0, 0.0], r.drum_radius, GRID_CELLS)?)
@@ -251,7 +260,7 @@ fn snapshots(
             .size(640, 600)
             .bounds([-m * 1.02, -m * 1.02], [m * 1.02, m * 1.02])
             .caption(caption)
-            .title(format!("{title}{}", label(quick)));
+            .title(format!("{}{title}", lead(quick)));
         save_png(
             snap.to_canvas(),
             figures.join(format!("{name}_{speed:.3}nc.png")),
@@ -266,10 +275,7 @@ fn hz_title(speed: f64) -> String {
         .iter()
         .position(|s| (s - speed).abs() < 1e-9);
     match k {
-        Some(k) => format!(
-            "{} Hz = {speed:.2} n_c (M = {SECTION4_PAPER_DRUM} cm)",
-            SECTION4_HZ[k]
-        ),
+        Some(k) => format!("{} Hz = {speed:.2} n_c", SECTION4_HZ[k]),
         None => format!("{speed:.2} n_c"),
     }
 }
@@ -279,7 +285,7 @@ fn omega_title(speed: f64) -> String {
         .iter()
         .position(|s| (s - speed).abs() < 1e-9);
     match k {
-        Some(k) => format!("Omega = {} rad/s = {speed:.2} n_c", SECTION5_OMEGA[k]),
+        Some(k) => format!("{} rad/s = {speed:.2} n_c", SECTION5_OMEGA[k]),
         None => format!("{speed:.2} n_c"),
     }
 }
@@ -467,7 +473,7 @@ fn maps(
             .skip_zero(true)
             .circle_outline([0.0, 0.0], d.result.inner_radius)
             .caption(caption)
-            .title(format!("{title}{}", label(quick)));
+            .title(format!("{}{title}", lead(quick)));
         save_png(
             map.to_canvas(),
             figures.join(format!("{name}_{:.3}nc.png", d.result.spec.speed)),
@@ -486,7 +492,7 @@ fn fig7(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> R
             .map(|e| e / d.result.measured_time)
             .collect();
         let title = format!(
-            "{}: {} fractures",
+            "{}: {} events",
             hz_title(d.result.spec.speed),
             d.result.fractures
         );
@@ -510,8 +516,8 @@ fn fig13(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> 
     for d in section5(done) {
         let rows = csv(&d.dir.join("fields.csv"))?;
         let t = omega_title(d.result.spec.speed);
-        free.push((d, format!("not in chains, {t}"), col(&rows, 7)));
-        chain.push((d, format!("in chains, {t}"), col(&rows, 6)));
+        free.push((d, format!("no chain, {t}"), col(&rows, 7)));
+        chain.push((d, format!("chains, {t}"), col(&rows, 6)));
     }
     // One scale for all six maps (the paper's "unique throughout the images").
     let hi = free
@@ -538,7 +544,7 @@ fn maps_fixed(
             .skip_zero(true)
             .circle_outline([0.0, 0.0], d.result.inner_radius)
             .caption("grains P > 3000 / frame")
-            .title(format!("{title}{}", label(quick)));
+            .title(format!("{}{title}", lead(quick)));
         save_png(
             map.to_canvas(),
             figures.join(format!("{name}_{:.3}nc.png", d.result.spec.speed)),
@@ -721,7 +727,7 @@ fn tables(study: &Study, done: &[Done], quick: bool) -> String {
     );
     let _ = writeln!(
         s,
-        "| task | relax (s) | stationary | measured (s) | fractures/s | particles | power (W/cm) | p99 max F_N (dyn) | near wall | a (1/dyn) | chains/frame | longest | contrast p99 / max | wall (s) | particle-steps/s |"
+        "| task | relax (s) | stationary | measured (s) | fractures/s | particles | power (W/cm) | p99 max F_N (dyn) | near wall | a (1/dyn) | chains/frame | longest | contrast p99 / max | CPU (s) | particle-steps/s |"
     );
     let _ = writeln!(
         s,

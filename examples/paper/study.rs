@@ -52,16 +52,20 @@ pub fn section5_speeds() -> Vec<f64> {
         .collect()
 }
 
-/// The Fig. 6 speeds: 0.2 to 2 `n_c`, with the Fig. 4 speeds among them.
+/// The Fig. 6 speeds: 0.2 to 2 `n_c`, the Fig. 4 speeds first (they serve four figures),
+/// then the others in increasing order.
 pub fn fig6_speeds(quick: bool) -> Vec<f64> {
-    let mut v: Vec<f64> = if quick {
+    let others: Vec<f64> = if quick {
         vec![0.2, 0.5, 1.0, 1.3, 2.0]
     } else {
         vec![0.2, 0.45, 0.9, 1.0, 1.1, 1.25, 2.0]
     };
-    v.extend(section4_speeds());
-    v.sort_by(f64::total_cmp);
-    v.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let mut v = section4_speeds();
+    for s in others {
+        if !v.iter().any(|x| (x - s).abs() < 1e-9) {
+            v.push(s);
+        }
+    }
     v
 }
 

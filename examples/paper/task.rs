@@ -130,13 +130,27 @@ pub struct TaskResult {
     pub free_particle_steps: u64,
 }
 
-/// Wall-clock cost of a task (`timing.json`).
+/// Cost of a task (`timing.json`). Wall time depends on what else the machine ran; the CPU
+/// time of the task's thread (Linux `/proc/self/schedstat`) does not.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Timing {
     pub wall_seconds: f64,
+    /// CPU seconds of the task's thread (`None` where the system does not say).
+    #[serde(default)]
+    pub cpu_seconds: Option<f64>,
+    /// Integrated (free) particle-steps per CPU second (per wall second without CPU time).
     pub particle_steps_per_s: f64,
-    pub cpu_seconds_per_sim_second: f64,
+    /// CPU (else wall) seconds per simulated second.
+    #[serde(alias = "cpu_seconds_per_sim_second")]
+    pub seconds_per_sim_second: f64,
     pub host_threads: usize,
+}
+
+/// CPU time of the calling thread (s), from `/proc/self/schedstat` (nanoseconds on CPU).
+fn thread_cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
 }
 
 /// What the run loop needs of a breakage model.
@@ -332,6 +346,7 @@ fn drive<I: Integrator<D2>, B: Book>(
     let block_steps = ((proto.block / dt).round() as u64).max(1);
     let test = StationarityTest::new(proto.window, 2.0, 0.02)?;
     let mass0 = mill.sim.particles().free_mass() + mill.sim.breakage().booked_mass();
+    let cpu0 = thread_cpu_seconds().unwrap_or(0.0);
     let mut clock = Clock {
         start: Instant::now(),
         last: Instant::now(),
@@ -425,7 +440,8 @@ fn drive<I: Integrator<D2>, B: Book>(
         inner: mill.layout.inner_radius,
     };
     let frame_every = ((proto.frame_every / dt).round() as u64).max(1);
-    let sizes_every = ((FRAGMENT_SAMPLE_EVERY / dt).round() as u64).max(1);
+    // Every this many frames (not steps: the two step counts need not divide).
+    let sizes_every = ((FRAGMENT_SAMPLE_EVERY / proto.frame_every).round() as u64).max(1);
     let measure_blocks = ((proto.measure / proto.block).round() as u64).max(1);
     let f_start = mill.sim.breakage().fractures();
     let t_start = mill.sim.time();
@@ -446,7 +462,7 @@ fn drive<I: Integrator<D2>, B: Book>(
             if step_no % frame_every == 0 {
                 let frame = m.sim.frame();
                 meas.frame(&frame);
-                if step_no % sizes_every == 0 {
+                if meas.obs.frames() % sizes_every == 0 {
                     meas.sizes.sample(&frame);
                 }
             }
@@ -525,10 +541,13 @@ fn drive<I: Integrator<D2>, B: Book>(
         steps: mill.sim.steps(),
         free_particle_steps: free_steps,
     };
+    let cpu = thread_cpu_seconds().map(|c| c - cpu0);
+    let busy = cpu.unwrap_or(wall);
     let timing = Timing {
         wall_seconds: wall,
-        particle_steps_per_s: free_steps as f64 / wall,
-        cpu_seconds_per_sim_second: wall / mill.sim.time(),
+        cpu_seconds: cpu,
+        particle_steps_per_s: free_steps as f64 / busy,
+        seconds_per_sim_second: busy / mill.sim.time(),
         host_threads: std::thread::available_parallelism().map_or(1, usize::from),
     };
     std::fs::write(
