@@ -763,12 +763,49 @@ fn tables(study: &Study, done: &[Done], quick: bool) -> String {
     s.push('\n');
     if *study == Study::Sensitivity {
         s.push_str(&sensitivity(done));
+    } else if *study == Study::Rule {
+        s.push_str(&rules(done));
     } else {
         let scan = done
             .iter()
             .filter(|d| d.result.spec.mill == SECTION4_MILL)
             .collect();
         s.push_str(&statements(scan, section4(done), section5(done)));
+    }
+    s
+}
+
+/// Reading (b) (per contact) against reading (a) (per particle) of the fracture rule, speed
+/// by speed.
+fn rules(done: &[Done]) -> String {
+    let mut s = String::from(
+        "| speed (n/n_c) | fractures/s, per contact (b) | fractures/s, per particle (a) | (a) / (b) | particles (b) / (a) | near wall (b) / (a) |\n|---|---|---|---|---|---|\n",
+    );
+    for &v in &section4_speeds() {
+        let pick = |rule: &str| {
+            done.iter().find(|d| {
+                d.result.spec.mill == SECTION4_MILL
+                    && d.result.spec.rule == rule
+                    && (d.result.spec.speed - v).abs() < 1e-9
+            })
+        };
+        let (Some(b), Some(a)) = (pick("contact"), pick("particle")) else {
+            continue;
+        };
+        let (rb, ra) = (&b.result, &a.result);
+        let _ = writeln!(
+            s,
+            "| {v:.3} | {:.0} +- {:.0} | {:.0} +- {:.0} | {:.2} | {:.0} / {:.0} | {:.2} / {:.2} |",
+            rb.fracture_rate.mean,
+            rb.fracture_rate.se,
+            ra.fracture_rate.mean,
+            ra.fracture_rate.se,
+            ra.fracture_rate.mean / rb.fracture_rate.mean,
+            rb.particles.mean,
+            ra.particles.mean,
+            rb.fractures_near_wall,
+            ra.fractures_near_wall
+        );
     }
     s
 }
