@@ -385,3 +385,67 @@ impl Study {
         v
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn speeds_follow_the_paper() {
+        // Section 5: 2, 10, 19 rad/s in the 4 cm drum.
+        assert_eq!(section5_speeds(), vec![0.128, 0.639, 1.213]);
+        // Section 4: 0.5-2.5 rotations per second in the 10 cm drum.
+        assert_eq!(section4_speeds(), vec![0.317, 0.634, 0.793, 1.586]);
+        let f6 = fig6_speeds(false);
+        assert!(f6.len() >= 10, "{f6:?}");
+        assert!(f6.iter().all(|s| (0.2..=2.0).contains(s)));
+        assert!(section4_speeds().iter().all(|s| f6.contains(s)));
+        let f6q = fig6_speeds(true);
+        assert!(section4_speeds().iter().all(|s| f6q.contains(s)));
+    }
+
+    #[test]
+    fn keys_are_unique_and_tasks_shared_by_spec() {
+        let mut all = Vec::new();
+        for st in [Study::All, Study::Sensitivity, Study::Rule, Study::Smoke] {
+            for quick in [false, true] {
+                all.extend(st.tasks(quick));
+            }
+        }
+        for a in &all {
+            for b in &all {
+                assert_eq!(a.key() == b.key(), a == b, "{a:?} / {b:?}");
+            }
+        }
+        // Figs. 4, 5, 7 reuse four of Fig. 6's tasks; Figs. 9-13 share three.
+        let f6 = Study::Fig(6).tasks(false);
+        assert!(Study::Fig(4).tasks(false).iter().all(|t| f6.contains(t)));
+        assert_eq!(Study::Fig(9).tasks(false), Study::Fig(13).tasks(false));
+    }
+
+    #[test]
+    fn variants_parse_and_name_their_errors() {
+        let (m, b) = mill_variant("s4+x2.5").unwrap();
+        assert!(b);
+        assert_eq!(m.drum_radius, 10.0);
+        let (m, b) = mill_variant("s5+rho1.25").unwrap();
+        assert!(!b);
+        assert_eq!(m.density, 1.25);
+        let (m, _) = mill_variant("s4+F100000+sieve0.03").unwrap();
+        assert_eq!((m.fracture_force, m.sieve_radius), (100000.0, 0.03));
+        for bad in ["s6", "s4+x-1", "s4+rhoNaN", "s4+q3", ""] {
+            assert!(mill_variant(bad).is_err(), "{bad}");
+        }
+        for (name, study) in [
+            ("fig6", Study::Fig(6)),
+            ("all", Study::All),
+            ("smoke", Study::Smoke),
+        ] {
+            assert_eq!(Study::parse(name), Some(study));
+            assert_eq!(study.name(), name);
+        }
+        for bad in ["fig8", "fig1", "figs", "section6"] {
+            assert_eq!(Study::parse(bad), None, "{bad}");
+        }
+    }
+}
