@@ -217,6 +217,7 @@ pub fn mill_variant(name: &str) -> Result<(BallMill, bool), String> {
     let mut parts = name.split('+');
     let base = parts.next().unwrap_or("");
     let (mut mill, breakage) = match base {
+        // `s4+x2.5` is `BallMill::section4_paper()`.
         "s4" => (BallMill::section4(), true),
         "s5" => (BallMill::section5(), false),
         _ => return Err(format!("unknown mill `{base}` (expected s4 or s5)")),
@@ -427,7 +428,7 @@ mod tests {
     fn variants_parse_and_name_their_errors() {
         let (m, b) = mill_variant("s4+x2.5").unwrap();
         assert!(b);
-        assert_eq!(m.drum_radius, 10.0);
+        assert_eq!(m, BallMill::section4_paper());
         let (m, b) = mill_variant("s5+rho1.25").unwrap();
         assert!(!b);
         assert_eq!(m.density, 1.25);

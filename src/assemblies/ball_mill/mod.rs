@@ -27,6 +27,9 @@
 //!   `[0.05, 0.11] cm`) and fill it to 40 %: about 940 grains. (Read with `M = 4 cm`, the
 //!   Fig. 4 speeds 0.5, 1.0, 1.25, 2.5 Hz as rotations per second are 0.2, 0.4, 0.5, 1.0
 //!   `n_c`, consistent with the centrifuging described at 2.5 Hz.)
+//! - [`BallMill::section4_paper`], the same mill scaled to a 10 cm drum: the reading of the
+//!   unstated section-4 drum under which the paper's section-4 statements hold (the paper
+//!   study of `examples/paper` uses it; docs/paper-reproduction.md has the evidence).
 //! - [`BallMill::section5`], the force-chain mill of section 5: `M = 4 cm`, `N = 800` grains,
 //!   radii uniform in `[0.05, 0.11] cm` (filling degree about 34 %), no breakage.
 //!
@@ -272,6 +275,24 @@ impl BallMill {
             sieve_radius: DEFAULT_SIEVE_RADIUS_CGS,
             seed: 1,
         }
+    }
+    /// The section-4 mill as the paper study reads it (`examples/paper`,
+    /// docs/paper-reproduction.md): [`Self::section4`] scaled to a 10 cm drum
+    /// ([`Self::scaled`] by 2.5: grains 0.125-0.275 cm, about 930 of them at 40 % fill, sieve
+    /// 0.05 cm, strength scaled with the grains' weight). Under this radius the paper's
+    /// section-4 speeds 0.5, 1.0, 1.25, 2.5 Hz (rotations per second) are 0.32, 0.63, 0.79,
+    /// 1.59 `n_c`, the reading under which its section-4 statements hold in the sensitivity
+    /// study.
+    ///
+    /// ```
+    /// use grist::assemblies::ball_mill::BallMill;
+    /// let m = BallMill::section4_paper();
+    /// assert_eq!(m.drum_radius, 10.0);
+    /// assert!((1.0 / m.critical_speed() - 0.634).abs() < 1e-3); // 1 Hz in n_c
+    /// ```
+    #[must_use]
+    pub fn section4_paper() -> Self {
+        Self::section4().scaled(2.5)
     }
     /// The section-5 force-chain mill: `M = 4 cm`, 800 grains with radii uniform in
     /// `[0.05, 0.11] cm`.
