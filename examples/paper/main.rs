@@ -34,8 +34,9 @@ paper's protocol (a transient shown stationary by a test on the run's own series
 
 Commands:
   STUDY                run the study's unfinished tasks, then draw its figures (default)
-  plan STUDY           list the tasks: index, key, status (done, started, stale: done
-                       by another runner version, todo)
+  plan STUDY           list the tasks: index, key, status (done; running, in another
+                       process now; started, then killed; stale, done by another
+                       runner version; todo)
   run STUDY            run the unfinished tasks, do not draw
   run-task STUDY       run one task: --index I (a Slurm array index)
   collect STUDY        draw the figures and tables from the finished tasks
@@ -221,11 +222,23 @@ fn status(data: &Path, t: &TaskSpec) -> &'static str {
         "done"
     } else if dir.join("result.json").exists() {
         "stale"
+    } else if running(&dir) {
+        "running"
     } else if dir.join("progress.json").exists() {
         "started"
     } else {
         "todo"
     }
+}
+
+/// Whether another process is running the task now: its progress file (rewritten every
+/// few seconds while it runs) is younger than a minute.
+fn running(dir: &Path) -> bool {
+    std::fs::metadata(dir.join("progress.json"))
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| t.elapsed().ok())
+        .is_some_and(|age| age < Duration::from_secs(60))
 }
 
 fn plan(opts: &Opts, tasks: &[TaskSpec]) {
@@ -280,10 +293,18 @@ fn run_one(opts: &Opts, t: &TaskSpec) -> task::Res<String> {
 /// (`run-task`, one thread), and prints one progress line every few seconds.
 fn run_all(opts: &Opts, tasks: &[TaskSpec]) -> task::Res<String> {
     let exe = std::env::current_exe()?;
+    // Tasks another process is running now (a second `run` of the same study on the same
+    // data, or a Slurm array) are left to it.
+    let elsewhere = (0..tasks.len())
+        .filter(|&i| status(&opts.data, &tasks[i]) == "running")
+        .count();
     let todo: Vec<usize> = (0..tasks.len())
-        .filter(|&i| status(&opts.data, &tasks[i]) != "done")
+        .filter(|&i| !matches!(status(&opts.data, &tasks[i]), "done" | "running"))
         .collect();
-    let reused = tasks.len() - todo.len();
+    let reused = tasks.len() - todo.len() - elsewhere;
+    if elsewhere > 0 {
+        eprintln!("  {elsewhere} task(s) running in another process: left to it");
+    }
     eprintln!(
         "paper {}: {} tasks, {reused} finished earlier, {} to run on {} cores",
         opts.study.name(),
