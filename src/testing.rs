@@ -20,6 +20,9 @@
 //! - [`check_objectivity`]: rotating, translating and boosting the pair rotates the force;
 //! - [`check_dissipation`]: the dissipated power `-(F_N v_n + F_T . v_t) - dE_stored/dt` is
 //!   never negative (for laws meant to be dissipative);
+//! - [`check_unloading_continuity`]: a contact loaded in sliding and then unloaded along a
+//!   smooth path with a slightly reversed slip keeps a continuous tangential force (a
+//!   Coulomb reset that drops the spring's stored energy makes it jump);
 //! - [`check_energy_over_contact`]: kinetic plus stored elastic energy never rises over a
 //!   whole two-body contact, at any incidence angle (friction that injects energy at
 //!   grazing impacts is a known bug class).
@@ -607,6 +610,87 @@ pub fn check_dissipation<D: Dim, L: ContactLaw<D>>(
         return Err(fail(format!(
             "negative dissipation {dissipated:e} (power scale {scale:e}): the law creates energy"
         )));
+    }
+    Ok(())
+}
+
+/// Number of steps of the unloading path of [`check_unloading_continuity`].
+const UNLOADING_STEPS: u32 = 200;
+
+/// The tangential force stays continuous when a loaded contact unloads: a Coulomb reset must
+/// not throw the spring's stored energy away.
+///
+/// The contact of `c` is first loaded along its slip (the law evaluated at the configuration,
+/// with its time step doubled at each evaluation until `|F_T|` reaches `mu |F_N|`, at most 64
+/// times), evaluated once at rest (zero slip and normal velocity: the dashpots' share
+/// drops), then unloaded along a smooth path of [`UNLOADING_STEPS`] (200) steps of the
+/// configuration's `dt`: the overlap falls linearly to a tenth, with the matching separating
+/// normal velocity, while the slip is reversed and tiny (`1e-6` of the loading slip), the
+/// state of an unloading oblique contact whose contact point turns back. Along that path a
+/// continuous law changes `F_T` per step by at most what the falling cap and the falling
+/// stiffness allow; the check accepts
+/// `|Delta F_T| <= 4 (mu |Delta F_N| + |F_T| |Delta xi| / xi) + 1e-9 (|F_N| + |F_T|)` per step
+/// (`|Delta F_N|` in place of `mu |Delta F_N|` for laws without a friction coefficient). A
+/// spring that is zeroed when the capped force points along the reversed slip (the reset
+/// `CundallStrack` and `HertzMindlin` had before issue 13) drops `F_T` from the cap to about
+/// 0 in one step and fails. Configurations without slip pass trivially.
+///
+/// # Errors
+/// A [`TestCaseError`] describing the violation.
+pub fn check_unloading_continuity<D: Dim, L: ContactLaw<D>>(
+    law: &L,
+    c: &PairConfig<D>,
+) -> Result<(), TestCaseError> {
+    let g0 = overlapping(c)?;
+    let slip = g0.slip.length();
+    if slip == 0.0 {
+        return Ok(());
+    }
+    let mut h = L::History::default();
+    let mut g = g0;
+    for _ in 0..64 {
+        let f = law.force(&g, &mut h);
+        let capped = law
+            .friction_coefficient()
+            .is_some_and(|mu| f.tangential.length() >= mu * f.normal.abs() * (1.0 - 1e-9));
+        if capped {
+            break;
+        }
+        g.dt *= 2.0;
+    }
+    let mut rest = g0;
+    rest.slip = D::Vector::ZERO;
+    rest.normal_velocity = 0.0;
+    let mut prev = law.force(&rest, &mut h);
+    let xi0 = g0.overlap;
+    let n = f64::from(UNLOADING_STEPS);
+    let mut path = g0;
+    path.slip = g0.slip * -1e-6;
+    path.normal_velocity = 0.9 * xi0 / (n * g0.dt);
+    let mut xi_prev = xi0;
+    for k in 1..=UNLOADING_STEPS {
+        path.overlap = xi0 * (1.0 - 0.9 * f64::from(k) / n);
+        let f = law.force(&path, &mut h);
+        if !(f.normal.is_finite() && f.tangential.is_finite()) {
+            return Err(fail(format!("unloading step {k}: non-finite force {f:?}")));
+        }
+        let dfn = (f.normal - prev.normal).abs();
+        let cap_change = law.friction_coefficient().map_or(dfn, |mu| mu * dfn);
+        let ft_prev = prev.tangential.length();
+        let dxi = (xi_prev - path.overlap) / path.overlap;
+        let allowed =
+            4.0 * (cap_change + ft_prev * dxi) + 1e-9 * (f.normal.abs() + f.tangential.length());
+        let jump = (f.tangential - prev.tangential).length();
+        if jump > allowed {
+            return Err(fail(format!(
+                "unloading step {k} of {UNLOADING_STEPS}: F_T jumps by {jump:e} (from \
+                 {ft_prev:e} to {:e}, allowed {allowed:e}): the Coulomb reset drops the \
+                 spring's stored energy",
+                f.tangential.length()
+            )));
+        }
+        prev = f;
+        xi_prev = path.overlap;
     }
     Ok(())
 }

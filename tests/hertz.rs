@@ -268,6 +268,7 @@ fn kit_instantaneous<D: Dim, L: ContactLaw<D>>(law: &L, cases: u32, seed: u64) {
                 check_action_reaction(law, &c)?;
                 check_objectivity(law, &c, &m)?;
                 check_dissipation(law, &c)?;
+                check_unloading_continuity(law, &c)?;
                 Ok(())
             },
         )

@@ -21,6 +21,7 @@ fn laws_pass<D: Dim, L: ContactLaw<D>>(law: L, cases: u32) {
                 check_action_reaction(&law, &c)?;
                 check_objectivity(&law, &c, &m)?;
                 check_dissipation(&law, &c)?;
+                check_unloading_continuity(&law, &c)?;
                 Ok(())
             },
         )
@@ -154,4 +155,101 @@ fn broken_laws_are_caught() {
     assert!(!fails(touching_pair::<D3>(s), |c| check_action_reaction(
         &law, &c
     )));
+}
+
+/// `CundallStrack` with the Coulomb reset it had before issue 13: when capped, the spring is
+/// zeroed if the capped spring force points along the slip, else reset to LAMMPS's
+/// `-(F_T + m_eff gamma_t v_t) / k_t`, never lengthened.
+#[derive(Clone, Debug)]
+struct ZeroingReset(CundallStrack);
+
+impl<D: Dim> ContactLaw<D> for ZeroingReset {
+    type History = D::Vector;
+    fn force(&self, g: &ContactGeometry<D>, delta: &mut D::Vector) -> ContactForce<D> {
+        let law = &self.0;
+        let f_n = law.stiffness * g.overlap - g.m_eff * law.gamma_n * g.normal_velocity;
+        let f_n = match law.normal_mode {
+            NormalMode::Clamped => f_n.max(0.0),
+            _ => f_n,
+        };
+        // The normal is fixed in the kit's paths: no rotation of the history needed.
+        *delta += g.slip * g.dt;
+        let (kt, damping, cap) = (
+            law.tangential_stiffness,
+            g.m_eff * law.gamma_t,
+            law.mu * f_n.abs(),
+        );
+        let ft = -(*delta * kt) - g.slip * damping;
+        let ft2 = ft.length_squared();
+        if ft2 <= cap * cap {
+            return ContactForce {
+                normal: f_n,
+                tangential: ft,
+            };
+        }
+        let ft = ft * (cap / ft2.sqrt());
+        let spring = ft + g.slip * damping;
+        *delta = if spring.dot(g.slip) <= 0.0 {
+            let reset = -spring / kt;
+            let (trial2, reset2) = (delta.length_squared(), reset.length_squared());
+            if reset2 > trial2 {
+                reset * (trial2 / reset2).sqrt()
+            } else {
+                reset
+            }
+        } else {
+            D::Vector::ZERO
+        };
+        ContactForce {
+            normal: f_n,
+            tangential: ft,
+        }
+    }
+    fn timescale(&self, m_eff: f64) -> ContactTimescale {
+        <CundallStrack as ContactLaw<D>>::timescale(&self.0, m_eff)
+    }
+    fn stored_energy(&self, g: &ContactGeometry<D>, delta: &D::Vector) -> f64 {
+        <CundallStrack as ContactLaw<D>>::stored_energy(&self.0, g, delta)
+    }
+    fn friction_coefficient(&self) -> Option<f64> {
+        Some(self.0.mu)
+    }
+}
+
+/// Issue 13: the unloading check catches the zeroing reset (2D and 3D), which the energy and
+/// dissipation checks pass (it loses energy, it does not create it); `CundallStrack` and
+/// `HertzMindlin` pass it.
+#[test]
+fn unloading_check_catches_the_zeroing_reset() {
+    let s = Scales::default();
+    for mode in [NormalMode::Literal, NormalMode::Clamped] {
+        let old = ZeroingReset(CundallStrack::default().with_normal_mode(mode));
+        assert!(fails(touching_pair::<D2>(s), |c| {
+            check_unloading_continuity(&old, &c)
+        }));
+        assert!(fails(touching_pair::<D3>(s), |c| {
+            check_unloading_continuity(&old, &c)
+        }));
+        // The old rule creates no energy: the dissipation check cannot see it.
+        assert!(!fails(touching_pair::<D2>(s), |c| check_dissipation(
+            &old, &c
+        )));
+        let law = CundallStrack::default().with_normal_mode(mode);
+        assert!(!fails(touching_pair::<D2>(s), |c| {
+            check_unloading_continuity(&law, &c)
+        }));
+        assert!(!fails(touching_pair::<D3>(s), |c| {
+            check_unloading_continuity(&law, &c)
+        }));
+        let mut hm = HertzMindlin::default();
+        hm.hertz.normal_mode = mode;
+        assert!(!fails(touching_pair::<D3>(s), |c| {
+            check_unloading_continuity(&hm, &c)
+        }));
+        // Without tangential damping (the Chung & Ooi setting) as well.
+        hm.hertz.gamma_t = 0.0;
+        assert!(!fails(touching_pair::<D3>(s), |c| {
+            check_unloading_continuity(&hm, &c)
+        }));
+    }
 }

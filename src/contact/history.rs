@@ -11,12 +11,13 @@ use crate::error::{non_negative, positive, ConfigError};
 /// - `F_N = k_n xi - m_eff gamma_n (v_ij . n)` (optionally clamped at 0);
 /// - `delta <- rotate_into_tangent_plane(delta) + v_t dt`;
 ///   `F_T = -k_t delta - m_eff gamma_t v_t`; if `|F_T| > mu |F_N|`, `F_T` is scaled to the
-///   cap and `delta` is reset to be consistent with it, `delta = -(F_T + m_eff gamma_t v_t) / k_t`,
-///   with two energy guards beyond LAMMPS: where the damping force alone exceeds the cap
-///   (`m_eff gamma_t |v_t| > mu |F_N|`, typical at the first touch of an oblique impact)
-///   LAMMPS's reset makes the spring push along the slip and stores elastic energy that no
-///   work supplied, so the spring is relaxed (`delta = 0`) instead; otherwise the reset
-///   never lengthens the spring. The property kit's dissipation check catches the original.
+///   cap by `s = mu |F_N| / |F_T| < 1` (as LAMMPS) and `delta` by the same `s`: without
+///   tangential damping this is the reset onto the Coulomb limit (`k_t |delta| = mu |F_N|`);
+///   with damping it never creates energy (derivation at the private `capped_spring`
+///   helper and in `docs/accuracy.md`). It departs from LAMMPS's reset,
+///   `delta = -(F_T + m_eff gamma_t v_t) / k_t`, by `O(dt)` where the damping force is below
+///   the cap, and where it is above (typical at the first touch of an oblique impact), where
+///   LAMMPS's reset makes the spring push along the slip with energy no work supplied.
 ///
 /// The history `delta` (length) is reset when the contact opens. Unlike [`super::PaperLaw`]
 /// this law can stick: a static contact holds a tangential load up to `mu |F_N|` with zero
@@ -85,12 +86,24 @@ pub(super) fn rotate_into_tangent_plane<D: Dim>(delta: D::Vector, normal: D::Vec
 /// `delta` (length, already advanced by `v_t dt`) with stiffness `kt` (force / length) and
 /// damping `m_eff gamma_t` (mass / time), capped at `|F_T| <= cap` (force).
 ///
-/// When capped, `delta` is reset to be consistent with the cap,
-/// `delta = -(F_T + damping v_t) / k_t`, with the energy guards of [`CundallStrack`] (beyond
-/// LAMMPS): where the damping force alone exceeds the cap (typically at the first touch of an
-/// oblique impact), LAMMPS's reset makes the spring push along the slip and stores energy
-/// that no work supplied, so the spring is relaxed instead; otherwise the reset may shorten
-/// the spring, never lengthen it. Without stiffness (`kt = 0`) a capped `delta` is zeroed.
+/// When capped, the force is LAMMPS's, `F_T = s F_trial` with `s = cap / |F_trial| < 1`, and
+/// the displacement is scaled by the same factor, `delta <- s delta` (the spring and the
+/// dashpot each carry their share of the cap). Without damping this is the reset onto the
+/// Coulomb limit, `k_t |delta| = cap`, along the trial displacement (a radial return: the
+/// spring is shortened, never lengthened, never turned). Derivation (`docs/accuracy.md`,
+/// "The Coulomb reset of the tangential spring"): with `a` the displacement before the step,
+/// `b = a + v_t dt` the trial one and `h = v_t dt`, the energy the contact dissipates in the
+/// step, `D = -F_T . h - k_t (|s b|^2 - |a|^2) / 2`, is
+/// `k_t [s |b|^2 - s a . b - s^2 |b|^2 / 2 + |a|^2 / 2] + s damping |v_t|^2 dt`, whose
+/// minimum over `a` (at `a = s b`) is `k_t s (1 - s) |b|^2 >= 0`: the reset never creates
+/// energy, whatever the damping, the direction of the slip or the history. The rule it
+/// replaces zeroed `delta` whenever the capped spring force pointed along the slip: that is
+/// the normal state of an unloading contact whose slip has reversed (the spring gives back
+/// the energy stored in loading), and zeroing threw that energy away. LAMMPS's reset,
+/// `delta = -(F_T + damping v_t) / k_t`, gives the same `delta` to `O(dt)` where the
+/// damping force is below the cap, and stores energy no work supplied where it is above
+/// (the first touch of an oblique impact): there the scaled spring relaxes towards 0.
+/// Without stiffness (`kt = 0`) a capped `delta` is zeroed.
 #[inline]
 pub(super) fn capped_spring<D: Dim>(
     delta: &mut D::Vector,
@@ -104,21 +117,13 @@ pub(super) fn capped_spring<D: Dim>(
     if ft2 <= cap * cap {
         return ft;
     }
-    let ft = ft * (cap / ft2.sqrt());
-    let spring = ft + slip * damping;
-    *delta = if kt > 0.0 && spring.dot(slip) <= 0.0 {
-        let trial2 = delta.length_squared();
-        let reset = -spring / kt;
-        let reset2 = reset.length_squared();
-        if reset2 > trial2 {
-            reset * (trial2 / reset2).sqrt()
-        } else {
-            reset
-        }
+    let scale = cap / ft2.sqrt();
+    *delta = if kt > 0.0 {
+        *delta * scale
     } else {
         D::Vector::ZERO
     };
-    ft
+    ft * scale
 }
 
 impl<D: Dim> ContactLaw<D> for CundallStrack {

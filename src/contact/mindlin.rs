@@ -11,8 +11,10 @@ use crate::error::{positive, ConfigError};
 /// - `F_N` as [`Hertz`] (elastic `K xi^(3/2)`, viscoelastic damping,
 ///   [`NormalMode`](super::NormalMode));
 /// - `k_t = 8 G* sqrt(R_eff xi)`, `delta <- rotate_into_tangent_plane(delta) + v_t dt`,
-///   `F_T = -k_t delta - m_eff gamma_t v_t`, capped at `mu |F_N|` with the reset and the two
-///   energy guards of [`super::CundallStrack`];
+///   `F_T = -k_t delta - m_eff gamma_t v_t`, capped at `mu |F_N|` with the Coulomb reset of
+///   [`super::CundallStrack`] (force and displacement scaled by the same factor; without
+///   tangential damping the reset onto the Coulomb limit, which keeps the spring's energy
+///   down to the cap when an unloading contact's slip reverses);
 /// - the stiffness follows the overlap. When the overlap grows, `delta` is scaled by
 ///   `sqrt(xi_old / xi)` so that the spring force `k_t delta` is unchanged; when it shrinks,
 ///   `delta` is kept and the spring force falls with `k_t` (Mindlin-Deresiewicz: unloading
