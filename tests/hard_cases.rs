@@ -683,8 +683,12 @@ fn impact_energy_gain<L: ContactLaw<D2>, I: Integrator<D2>>(
 ) -> f64 {
     let a = angle_deg.to_radians();
     let v = DVec2::new(10.0 * a.sin(), -10.0 * a.cos());
+    // `min_radius(R)`: the time step is that of a pair of such disks (m_eff = m / 2), as
+    // these bounds were measured; a lone disk alone would get its wall contact's (sqrt 2
+    // longer) since issue 13.
     let mut sim = Simulation::<D2, _, _>::builder(law, integ)
         .steps_per_contact(steps_per_contact)
+        .min_radius(R)
         .wall(Plane::new(DVec2::ZERO, DVec2::Y).unwrap())
         .particle(ParticleSpec::new(DVec2::new(0.0, R + 1e-4), R).with_velocity(v))
         .build()

@@ -245,25 +245,32 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
 
     // ---------------------------------------------------------------- time step
 
-    /// Smallest effective mass a contact of this scene can have (free-free pairs of the
-    /// lightest particle, or a free particle against a wall or driven partner), including
-    /// the [`SimulationBuilder::min_radius`] hint.
+    /// Smallest effective mass a contact of this scene can have: `m_min / 2` for two free
+    /// particles of the lightest mass (including the [`SimulationBuilder::min_radius`] hint,
+    /// which also covers fragments and insertions), or `m_min` when the scene holds a single
+    /// free particle and no hint: its only contacts are with walls and driven particles
+    /// (infinite mass), and a free-free pair of it cannot occur.
     fn lightest_contact_mass(&self) -> f64 {
         let p = &self.particles;
         let rho_min = self.densities.iter().copied().fold(f64::INFINITY, f64::min);
         let mut m_min = self
             .min_radius_hint
             .map_or(f64::INFINITY, |r| rho_min * D::volume(r, self.thickness));
+        let mut free = 0usize;
         for i in 0..p.len() {
             if !p.flags[i].is_driven() {
                 m_min = m_min.min(p.mass[i]);
+                free += 1;
             }
         }
-        if m_min.is_finite() {
+        if !m_min.is_finite() {
+            f64::INFINITY
+        } else if free <= 1 && self.min_radius_hint.is_none() {
+            // One free particle against walls or driven partners: m_eff = m.
+            m_min
+        } else {
             // Two equally light free particles: m_eff = m / 2.
             0.5 * m_min
-        } else {
-            f64::INFINITY
         }
     }
 
