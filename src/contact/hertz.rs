@@ -64,15 +64,15 @@ pub const RESTITUTION_C1: f64 = 1.153_448_858_095_288_8;
 /// # Time step
 /// The contact time depends on the impact speed (and on `R_eff`), which
 /// [`ContactLaw::timescale`] does not receive. It is evaluated at
-/// [`Hertz::reference_radius`] and [`Hertz::reference_speed`]: set the radius to the smallest
-/// particle radius and the speed to the largest impact speed expected (`t_c ~ v^(-1/5)`, so an
-/// impact twice as fast as assumed still has 87 % of the steps per contact). The engine asks
-/// about its lightest contact: `m_eff = m_min / 2` (two free particles of the lightest mass),
-/// which then gets the `R_eff` of a wall contact, `R_min`, so the estimate is short (`t_c`
-/// falls with `R_eff` at fixed `m_eff`; 15 % shorter than the real pair of equal spheres,
-/// `R_eff = R_min / 2`); or `m_eff = m_min` in a scene with a single free particle and no
+/// [`Hertz::reference_radius`] and [`Hertz::reference_speed`]: set the radius to the effective
+/// radius of the scene's lightest contact and the speed to the largest impact speed expected
+/// (`t_c ~ v^(-1/5)`, so an impact twice as fast as assumed still has 87 % of the steps per
+/// contact). The engine asks about its lightest contact: the pair of its two lightest free
+/// particles (`m_eff = m_min / 2` for two equal ones, `R_eff = R_min / 2` for equal spheres),
+/// or `m_eff = m_min` in a scene with a single free particle and no
 /// [`min_radius`](crate::SimulationBuilder::min_radius) hint, whose only contacts are with
-/// walls (`R_eff = R`: the estimate is then that contact's, exact at the reference speed).
+/// walls (`R_eff = R`). The smallest particle radius is always safe (`t_c` falls with `R_eff`
+/// at fixed `m_eff`: 15 % short for a pair of equal spheres).
 /// The angular frequency reported is that of the tangent stiffness at the largest overlap,
 /// `omega0 = sqrt((3/2) K sqrt(xi_max) / m_eff)`, the stiffest instant of the contact
 /// (`omega0 t_c = 4.03` for every Hertz impact: Gear 6's bound `omega0 h <= 0.32` needs 12.6

@@ -245,32 +245,44 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
 
     // ---------------------------------------------------------------- time step
 
-    /// Smallest effective mass a contact of this scene can have: `m_min / 2` for two free
-    /// particles of the lightest mass (including the [`SimulationBuilder::min_radius`] hint,
-    /// which also covers fragments and insertions), or `m_min` when the scene holds a single
-    /// free particle and no hint: its only contacts are with walls and driven particles
-    /// (infinite mass), and a free-free pair of it cannot occur.
+    /// Smallest effective mass a contact of this scene can have: the pair of the two
+    /// lightest free particles, `m_a m_b / (m_a + m_b)` (`m_min / 2` for equal masses, and
+    /// always with the [`SimulationBuilder::min_radius`] hint, which also covers fragments
+    /// and insertions: two particles of that radius); `m_min` when the scene holds a single
+    /// free particle and no hint, whose only contacts are with walls and driven particles
+    /// (infinite mass). Free-free pairs lighter than that cannot occur.
     fn lightest_contact_mass(&self) -> f64 {
         let p = &self.particles;
         let rho_min = self.densities.iter().copied().fold(f64::INFINITY, f64::min);
-        let mut m_min = self
+        let hint = self
             .min_radius_hint
             .map_or(f64::INFINITY, |r| rho_min * D::volume(r, self.thickness));
-        let mut free = 0usize;
+        // The two lightest free masses.
+        let (mut a, mut b) = (f64::INFINITY, f64::INFINITY);
         for i in 0..p.len() {
             if !p.flags[i].is_driven() {
-                m_min = m_min.min(p.mass[i]);
-                free += 1;
+                let m = p.mass[i];
+                if m < a {
+                    (a, b) = (m, a);
+                } else if m < b {
+                    b = m;
+                }
             }
         }
-        if !m_min.is_finite() {
-            f64::INFINITY
-        } else if free <= 1 && self.min_radius_hint.is_none() {
-            // One free particle against walls or driven partners: m_eff = m.
-            m_min
+        let pair = |x: f64, y: f64| {
+            if y.is_finite() {
+                x * y / (x + y)
+            } else {
+                x
+            }
+        };
+        if hint.is_finite() {
+            // Two particles of the hinted radius.
+            pair(a, b).min(0.5 * hint)
+        } else if a.is_finite() {
+            pair(a, b)
         } else {
-            // Two equally light free particles: m_eff = m / 2.
-            0.5 * m_min
+            f64::INFINITY
         }
     }
 
