@@ -623,7 +623,7 @@ const UNLOADING_STEPS: u32 = 200;
 /// The contact of `c` is first loaded along its slip (the law evaluated at the configuration,
 /// with its time step doubled at each evaluation until `|F_T|` reaches `mu |F_N|`, at most 64
 /// times), evaluated once at rest (zero slip and normal velocity: the dashpots' share
-/// drops), then unloaded along a smooth path of [`UNLOADING_STEPS`] (200) steps of the
+/// drops), then unloaded along a smooth path of 200 steps of the
 /// configuration's `dt`: the overlap falls linearly to a tenth, with the matching separating
 /// normal velocity, while the slip is reversed and tiny (`1e-6` of the loading slip), the
 /// state of an unloading oblique contact whose contact point turns back. Along that path a

@@ -117,6 +117,9 @@ fn curves<D: Dim>(
     Ok(c)
 }
 
+/// A quantity read off an impact outcome.
+type Quantity = fn(&Result2) -> f64;
+
 const BLUE: Rgb = Rgb(31, 119, 180);
 const RED: Rgb = Rgb(214, 39, 40);
 const GREEN: Rgb = Rgb(44, 160, 44);
@@ -127,7 +130,7 @@ const CYAN: Rgb = Rgb(23, 190, 207);
 
 fn plot(
     sets: &[(&Curves, Rgb, Rgb)],
-    quantity: fn(&Result2) -> f64,
+    quantity: Quantity,
     y_label: &str,
     title: &str,
     steps: (f64, f64),
@@ -265,7 +268,7 @@ fn run(o: &Options) -> Result<String, String> {
     let mut worst = [0.0f64; 2];
     for c in [&ox, &al, &c3, &c2] {
         for k in 0..c.angles.len() {
-            let q: [(&str, fn(&Result2) -> f64); 3] = [
+            let q: [(&str, Quantity); 3] = [
                 ("e_t", |r| r.e_t),
                 ("rebound_deg", |r| r.rebound_deg),
                 ("spin", |r| r.spin),
