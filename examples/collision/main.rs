@@ -9,7 +9,7 @@
 
 mod impact;
 
-use grist::contact::closed_form;
+use grist::contact::{closed_form, TouchResolved};
 use grist::prelude::*;
 use impact::{Impact, Outcome, Partner, Release};
 use std::process::ExitCode;
@@ -36,6 +36,7 @@ OPTIONS (paper parameters, CGS units):
   --dt S                          time step (exclusive with --steps-per-contact)
   --steps-per-contact N           steps per closed-form contact time (default 50)
   --touch-phase F                 fraction of a step at which the bodies touch (default 0.5)
+  --touch                         wrap the law in TouchResolved (touch and release resolved)
   --help                          this text
 
 Body 1 arrives with velocity (v sin(angle), -v cos(angle)); the touch normal is +y.
@@ -78,6 +79,7 @@ struct Options {
     dt: Option<f64>,
     steps_per_contact: Option<f64>,
     touch_phase: f64,
+    touch: bool,
 }
 
 impl Default for Options {
@@ -99,6 +101,7 @@ impl Default for Options {
             dt: None,
             steps_per_contact: None,
             touch_phase: 0.5,
+            touch: false,
         }
     }
 }
@@ -132,6 +135,11 @@ fn parse(args: &[String]) -> Result<Parsed, String> {
         let flag = args[k].as_str();
         if flag == "--help" || flag == "-h" {
             return Ok(Parsed::Help);
+        }
+        if flag == "--touch" {
+            o.touch = true;
+            k += 1;
+            continue;
         }
         let value = args
             .get(k + 1)
@@ -251,12 +259,25 @@ fn with_integrator<D: Dim, L: ContactLaw<D>>(
     o: &Options,
     imp: &Impact,
 ) -> Result<Outcome, String> {
-    match o.integrator {
-        IntegratorChoice::Gear6 => impact::run::<D, L, Gear6<D>>(law, Gear6::new(), imp),
-        IntegratorChoice::Verlet => {
-            impact::run::<D, L, VelocityVerlet<D>>(law, VelocityVerlet::new(), imp)
+    fn go<D: Dim, L: ContactLaw<D>, I: Integrator<D>>(
+        law: L,
+        integ: I,
+        touch: bool,
+        imp: &Impact,
+    ) -> Result<Outcome, String> {
+        if touch {
+            let wrapped = TouchResolved::for_integrator::<D, _>(law, &integ);
+            impact::run::<D, _, I>(wrapped, integ, imp)
+        } else {
+            impact::run::<D, L, I>(law, integ, imp)
         }
-        IntegratorChoice::Euler => impact::run::<D, L, SymplecticEuler>(law, SymplecticEuler, imp),
+    }
+    match o.integrator {
+        IntegratorChoice::Gear6 => go::<D, L, Gear6<D>>(law, Gear6::new(), o.touch, imp),
+        IntegratorChoice::Verlet => {
+            go::<D, L, VelocityVerlet<D>>(law, VelocityVerlet::new(), o.touch, imp)
+        }
+        IntegratorChoice::Euler => go::<D, L, SymplecticEuler>(law, SymplecticEuler, o.touch, imp),
     }
 }
 
@@ -327,7 +348,7 @@ fn run_dim<D: Dim>(o: &Options) -> Result<String, (String, u8)> {
     };
     Ok(format!(
         concat!(
-            "{{\"dim\":{},\"partner\":\"{}\",\"law\":\"{}\",\"integrator\":\"{}\",",
+            "{{\"dim\":{},\"partner\":\"{}\",\"law\":\"{}\",\"integrator\":\"{}\",\"touch\":{},",
             "\"normal\":\"{}\",\"angle\":{},\"speed\":{},",
             "\"e_n\":{:e},\"t_contact\":{:e},\"max_overlap\":{:e},",
             "\"vn_out\":{:e},\"vt_out\":{:e},\"omega_out\":{:e},\"steps\":{},\"dt\":{:e},",
@@ -339,6 +360,7 @@ fn run_dim<D: Dim>(o: &Options) -> Result<String, (String, u8)> {
         partner,
         law,
         integrator,
+        o.touch,
         normal,
         o.angle,
         o.speed,
