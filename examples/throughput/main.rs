@@ -13,6 +13,7 @@
 
 mod scenes;
 
+use grist::contact::TouchResolved;
 use grist::prelude::*;
 use grist::Integrator;
 use scenes::Scene;
@@ -32,6 +33,7 @@ OPTIONS:
   --threads T            worker threads (> 1 needs the `parallel` feature; default 1)
   --lammps-data FILE     drum only: start from a LAMMPS write_data file (in.drum_prep)
                          instead of settling in grist
+  --touch                wrap the law in TouchResolved (touch and release resolved)
   --help                 this text
 
 OUTPUT: one JSON line with n, steps, seconds, particle_steps_per_s, contacts_per_particle,
@@ -46,6 +48,7 @@ struct Options {
     integrator: String,
     threads: usize,
     lammps_data: Option<String>,
+    touch: bool,
 }
 
 fn parse(args: &[String]) -> Result<Option<Options>, String> {
@@ -57,6 +60,7 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
         integrator: "verlet".into(),
         threads: 1,
         lammps_data: None,
+        touch: false,
     };
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -73,6 +77,7 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
         };
         match a.as_str() {
             "--help" | "-h" => return Ok(None),
+            "--touch" => o.touch = true,
             "--scene" => {
                 o.scene = value(a)?;
                 if o.scene != "box" && o.scene != "drum" {
@@ -187,14 +192,29 @@ fn bench<I: Integrator<D2>>(
     integrator: I,
     prep_seconds: f64,
 ) -> Result<(), String> {
-    let mut sim = scenes::build(
-        scene,
-        scenes::production_law(),
-        integrator,
-        scene.omega,
-        scenes::DT,
-    )
-    .map_err(|e| e.to_string())?;
+    if opts.touch {
+        let law = TouchResolved::for_integrator::<D2, _>(scenes::production_law(), &integrator);
+        bench_law(opts, scene, law, integrator, prep_seconds)
+    } else {
+        bench_law(
+            opts,
+            scene,
+            scenes::production_law(),
+            integrator,
+            prep_seconds,
+        )
+    }
+}
+
+fn bench_law<L: ContactLaw<D2>, I: Integrator<D2>>(
+    opts: &Options,
+    scene: &Scene,
+    law: L,
+    integrator: I,
+    prep_seconds: f64,
+) -> Result<(), String> {
+    let mut sim = scenes::build(scene, law, integrator, scene.omega, scenes::DT)
+        .map_err(|e| e.to_string())?;
     let n_free = sim.particles().free_count();
     let steps = opts
         .steps
@@ -227,7 +247,7 @@ fn bench<I: Integrator<D2>>(
     println!(
         "{{\"scene\":\"{}\",\"n\":{},\"n_wall\":{},\"steps\":{},\"seconds\":{:.6},\
          \"particle_steps_per_s\":{:.6e},\"contacts_per_particle\":{:.4},\
-         \"bytes_per_particle\":{:.1},\"integrator\":\"{}\",\"threads\":{},\"dt\":{:e},\
+         \"bytes_per_particle\":{:.1},\"integrator\":\"{}\",\"touch\":{},\"threads\":{},\"dt\":{:e},\
          \"rebuilds\":{},\"prep_seconds\":{:.3},\"state_hash\":\"{:016x}\"}}",
         opts.scene,
         n_free,
@@ -238,6 +258,7 @@ fn bench<I: Integrator<D2>>(
         z,
         bytes,
         sim.integrator().name(),
+        opts.touch,
         opts.threads,
         sim.dt(),
         rebuilds,
@@ -250,7 +271,7 @@ fn bench<I: Integrator<D2>>(
 /// FNV-1a hash of every bit of the positions, velocities and spins in id order after the
 /// timed run: equal hashes mean bit-identical trajectories (serial build against the
 /// `parallel` feature, or one thread count against another).
-fn state_hash<I: Integrator<D2>>(sim: &Simulation<D2, PaperLaw, I>) -> u64 {
+fn state_hash<L: ContactLaw<D2>, I: Integrator<D2>>(sim: &Simulation<D2, L, I>) -> u64 {
     let p = sim.particles();
     let mut order: Vec<usize> = (0..p.len()).collect();
     order.sort_by_key(|&i| p.id[i]);

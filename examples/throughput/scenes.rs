@@ -222,13 +222,13 @@ pub fn box_initial(n: usize) -> Scene {
 ///
 /// # Errors
 /// A builder error.
-pub fn build<I: Integrator<D2>>(
+pub fn build<L: ContactLaw<D2>, I: Integrator<D2>>(
     scene: &Scene,
-    law: PaperLaw,
+    law: L,
     integrator: I,
     omega: f64,
     dt: f64,
-) -> Result<Simulation<D2, PaperLaw, I>, grist::ConfigError> {
+) -> Result<Simulation<D2, L, I>, grist::ConfigError> {
     let mut b = Simulation::<D2, _, _>::builder(law, integrator)
         .gravity(DVec2::new(0.0, -G))
         .dt(dt)
@@ -266,7 +266,10 @@ pub fn build<I: Integrator<D2>>(
 
 /// Reads the scene back from a simulation built by [`build`].
 #[must_use]
-pub fn capture<I: Integrator<D2>>(sim: &Simulation<D2, PaperLaw, I>, template: &Scene) -> Scene {
+pub fn capture<L: ContactLaw<D2>, I: Integrator<D2>>(
+    sim: &Simulation<D2, L, I>,
+    template: &Scene,
+) -> Scene {
     let p = sim.particles();
     let mut disks = Vec::with_capacity(template.disks.len());
     let mut wall_disks = Vec::with_capacity(template.wall_disks.len());
@@ -407,7 +410,9 @@ pub fn read_lammps_data(path: &str, omega: f64) -> Result<Scene, String> {
 /// mobile disk (counted for both), a wall disk or a plane (LAMMPS `contact/atom`
 /// averaged over the mobile group).
 #[must_use]
-pub fn contacts_per_particle<I: Integrator<D2>>(sim: &Simulation<D2, PaperLaw, I>) -> f64 {
+pub fn contacts_per_particle<L: ContactLaw<D2>, I: Integrator<D2>>(
+    sim: &Simulation<D2, L, I>,
+) -> f64 {
     let p = sim.particles();
     let mut count = 0usize;
     for e in sim.neighbor_list().pairs() {

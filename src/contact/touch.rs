@@ -123,54 +123,95 @@ impl<L> TouchResolved<L> {
         };
         self.inner.force(&g0, &mut history)
     }
+
+    /// First evaluation of a contact: before the touch the predicted state is in free
+    /// flight, so the time since touch is the overlap over the approach speed; the jump
+    /// value is added with weight `s - lag`.
+    #[cold]
+    #[inline(never)]
+    fn touch_correction<D: Dim>(
+        &self,
+        g: &ContactGeometry<D>,
+        h: &mut TouchHistory<L::History, D::Vector>,
+        f: &mut ContactForce<D>,
+    ) where
+        L: ContactLaw<D>,
+    {
+        h.seen = true;
+        let vn = g.normal_velocity;
+        if vn < 0.0 {
+            let weight = (g.overlap / (-vn * g.dt)).min(1.0) - self.lag;
+            let f0 = self.jump_value(g, vn, L::History::default());
+            f.normal += f0.normal * weight;
+            f.tangential += f0.tangential * weight;
+        }
+    }
+
+    /// A release predicted within the step (`xi - v_n h - a h^2 / 2 < 0`): the time to
+    /// release `tau` from `xi - v_n tau - a tau^2 / 2 = 0` weights the jump value at the
+    /// release, `tau / h - (1 - lag)`.
+    #[cold]
+    #[inline(never)]
+    fn release_correction<D: Dim>(
+        &self,
+        g: &ContactGeometry<D>,
+        h: &mut TouchHistory<L::History, D::Vector>,
+        a: f64,
+        f: &mut ContactForce<D>,
+    ) where
+        L: ContactLaw<D>,
+    {
+        let (vn, h_dt) = (g.normal_velocity, g.dt);
+        let disc = (vn * vn + 2.0 * a * g.overlap).max(0.0);
+        let tau = 2.0 * g.overlap / (vn + disc.sqrt());
+        if tau <= h_dt {
+            h.released = true;
+            let weight = tau / h_dt - (1.0 - self.lag);
+            let f1 = self.jump_value(g, vn + a * tau, h.inner);
+            h.applied_normal = f1.normal * weight;
+            h.applied_tangential = f1.tangential * weight;
+            f.normal += h.applied_normal;
+            f.tangential += h.applied_tangential;
+        }
+    }
+}
+
+/// The contact is still closed after a predicted release: the correction is taken back
+/// (the impulse of the premature correction is cancelled by this opposite one, one step
+/// later) and the prediction repeated.
+#[cold]
+#[inline(never)]
+fn take_back<H, D: Dim>(h: &mut TouchHistory<H, D::Vector>, f: &mut ContactForce<D>) {
+    f.normal -= h.applied_normal;
+    f.tangential -= h.applied_tangential;
+    h.released = false;
+    h.applied_normal = 0.0;
+    h.applied_tangential = D::Vector::ZERO;
 }
 
 impl<D: Dim, L: ContactLaw<D>> ContactLaw<D> for TouchResolved<L> {
     type History = TouchHistory<L::History, D::Vector>;
 
-    #[inline]
+    #[inline(always)]
     fn force(&self, g: &ContactGeometry<D>, h: &mut Self::History) -> ContactForce<D> {
         let mut f = self.inner.force(g, &mut h.inner);
-        let vn = g.normal_velocity;
-        let h_dt = g.dt;
+        // The hot path (a contact neither new nor about to open) stays small enough to be
+        // inlined into the force loop; the corrections are cold, out-of-line calls
+        // (profile of the 1000-disk drum: the wrapper's `force` was not inlined and took 17 %
+        // of the run).
         if !h.seen {
-            h.seen = true;
-            if vn < 0.0 {
-                // Before the touch the predicted state is in free flight, so the time since
-                // touch is the overlap over the approach speed.
-                let weight = (g.overlap / (-vn * h_dt)).min(1.0) - self.lag;
-                let f0 = self.jump_value(g, vn, L::History::default());
-                f.normal += f0.normal * weight;
-                f.tangential += f0.tangential * weight;
-            }
+            self.touch_correction(g, h, &mut f);
         } else if self.release {
             if h.released {
-                // Still in contact: the predicted release did not happen. Take the
-                // correction back (the impulse of the premature correction is cancelled by
-                // this opposite one, one step later).
-                f.normal -= h.applied_normal;
-                f.tangential -= h.applied_tangential;
-                h.released = false;
-                h.applied_normal = 0.0;
-                h.applied_tangential = D::Vector::ZERO;
+                take_back(h, &mut f);
             }
-            if vn <= 0.0 {
-                return f;
-            }
-            // Normal relative acceleration from this evaluation: xi'' = -F_N / m_eff.
-            let a = f.normal / g.m_eff;
-            if g.overlap - vn * h_dt - 0.5 * a * h_dt * h_dt < 0.0 {
-                // Time to release from xi - vn tau - a tau^2 / 2 = 0.
-                let disc = (vn * vn + 2.0 * a * g.overlap).max(0.0);
-                let tau = 2.0 * g.overlap / (vn + disc.sqrt());
-                if tau <= h_dt {
-                    h.released = true;
-                    let weight = tau / h_dt - (1.0 - self.lag);
-                    let f1 = self.jump_value(g, vn + a * tau, h.inner);
-                    h.applied_normal = f1.normal * weight;
-                    h.applied_tangential = f1.tangential * weight;
-                    f.normal += h.applied_normal;
-                    f.tangential += h.applied_tangential;
+            let vn = g.normal_velocity;
+            if vn > 0.0 {
+                // Normal relative acceleration from this evaluation: xi'' = -F_N / m_eff.
+                let a = f.normal / g.m_eff;
+                let h_dt = g.dt;
+                if g.overlap - vn * h_dt - 0.5 * a * h_dt * h_dt < 0.0 {
+                    self.release_correction(g, h, a, &mut f);
                 }
             }
         }
