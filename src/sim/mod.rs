@@ -245,23 +245,42 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
 
     // ---------------------------------------------------------------- time step
 
-    /// Smallest effective mass a contact of this scene can have (free-free pairs of the
-    /// lightest particle, or a free particle against a wall or driven partner), including
-    /// the [`SimulationBuilder::min_radius`] hint.
+    /// Smallest effective mass a contact of this scene can have: the pair of the two
+    /// lightest free particles, `m_a m_b / (m_a + m_b)` (`m_min / 2` for equal masses, and
+    /// always with the [`SimulationBuilder::min_radius`] hint, which also covers fragments
+    /// and insertions: two particles of that radius); `m_min` when the scene holds a single
+    /// free particle and no hint, whose only contacts are with walls and driven particles
+    /// (infinite mass). Free-free pairs lighter than that cannot occur.
     fn lightest_contact_mass(&self) -> f64 {
         let p = &self.particles;
         let rho_min = self.densities.iter().copied().fold(f64::INFINITY, f64::min);
-        let mut m_min = self
+        let hint = self
             .min_radius_hint
             .map_or(f64::INFINITY, |r| rho_min * D::volume(r, self.thickness));
+        // The two lightest free masses.
+        let (mut a, mut b) = (f64::INFINITY, f64::INFINITY);
         for i in 0..p.len() {
             if !p.flags[i].is_driven() {
-                m_min = m_min.min(p.mass[i]);
+                let m = p.mass[i];
+                if m < a {
+                    (a, b) = (m, a);
+                } else if m < b {
+                    b = m;
+                }
             }
         }
-        if m_min.is_finite() {
-            // Two equally light free particles: m_eff = m / 2.
-            0.5 * m_min
+        let pair = |x: f64, y: f64| {
+            if y.is_finite() {
+                x * y / (x + y)
+            } else {
+                x
+            }
+        };
+        if hint.is_finite() {
+            // Two particles of the hinted radius.
+            pair(a, b).min(0.5 * hint)
+        } else if a.is_finite() {
+            pair(a, b)
         } else {
             f64::INFINITY
         }
