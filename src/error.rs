@@ -83,6 +83,60 @@ pub enum ConfigError {
         /// Overlap (length units).
         overlap: f64,
     },
+    /// A particle overlaps an analytic wall in the initial state and overlap was not allowed
+    /// ([`crate::SimulationBuilder::allow_initial_overlap`], the same opt-out as for
+    /// particle overlaps and for [`crate::Simulation::insert`]).
+    #[error("particle {particle} overlaps wall {wall} by {overlap} in the initial state")]
+    InitialWallOverlap {
+        /// The particle (insertion order).
+        particle: usize,
+        /// Index of the wall (order of [`crate::SimulationBuilder::wall`] calls).
+        wall: usize,
+        /// Penetration depth (length units).
+        overlap: f64,
+    },
+    /// An analytic wall's parameter is not finite or out of range (its fields are public, so
+    /// the builder checks them again).
+    #[error("wall {wall}: invalid {quantity} = {value}: expected {expected}")]
+    InvalidWall {
+        /// Index of the wall.
+        wall: usize,
+        /// Which parameter (`"point"`, `"normal"`, `"velocity"`, `"max_speed"`, ...).
+        quantity: &'static str,
+        /// The rejected value (first non-finite component for vectors).
+        value: f64,
+        /// What would have been accepted.
+        expected: &'static str,
+    },
+    /// A count is above what the crate can hold (particle ids and pair indices are `u32`;
+    /// see [`crate::MAX_PARTICLES`]).
+    #[error("too many {what}: {count} (at most {limit})")]
+    TooMany {
+        /// What was counted, as spelled in the API (`"grain count"`, `"rim count"`, ...).
+        what: &'static str,
+        /// The requested count (saturated to `usize::MAX` when it does not fit).
+        count: usize,
+        /// The largest accepted count.
+        limit: usize,
+    },
+    /// The automatically chosen time step collapsed far below the stiffest contact's own
+    /// step because another bound (a tangential dashpot, a fast boundary) dominates: the run
+    /// would crawl, most likely because of a typo. Lift the bound with
+    /// [`crate::SimulationBuilder::max_dt_reduction`] or set the time step explicitly.
+    #[error(
+        "the time step {dt} s set by {cause} is {} times below the contact's own step {contact_dt} s (accepted: {max_reduction}x; lift with SimulationBuilder::max_dt_reduction or set dt)",
+        contact_dt / dt
+    )]
+    TimeStepCollapsed {
+        /// The time step the bound allows (time).
+        dt: f64,
+        /// The stiffest contact's duration divided by the steps per contact (time).
+        contact_dt: f64,
+        /// What set the bound: `"gamma_t"`, `"gamma_n"` or `"boundary speed"`.
+        cause: &'static str,
+        /// The largest accepted ratio `contact_dt / dt`.
+        max_reduction: f64,
+    },
     /// No free place was found for an insertion.
     #[error("no free place found for a particle of radius {radius} after {attempts} attempts")]
     NoFreePlace {
@@ -142,6 +196,37 @@ pub enum StepError {
         time: f64,
         /// Penetration depth (length units).
         overlap: f64,
+    },
+    /// A free particle moves more than half the smallest radius in one step: contacts would
+    /// be missed (two disks could pass through each other without touching). The time step
+    /// is too large for this speed, or the speed is wrong.
+    #[error(
+        "step {step} (t = {time} s): particle {particle:?} moves {displacement} per step at speed {speed}, more than {limit} (half the smallest radius)"
+    )]
+    TooFast {
+        /// The fastest particle.
+        particle: ParticleId,
+        /// Its speed (length / time).
+        speed: f64,
+        /// Its displacement in one step, `speed * dt` (length).
+        displacement: f64,
+        /// The largest accepted displacement per step: half the smallest radius (length).
+        limit: f64,
+        /// Step counter.
+        step: u64,
+        /// Simulated time.
+        time: f64,
+    },
+    /// [`crate::Simulation::run_for`] was given a duration it cannot run: not a number,
+    /// negative, or more steps than a step counter and a time sum can follow.
+    #[error("cannot run for {duration} s at dt = {dt} s: expected {expected}")]
+    InvalidDuration {
+        /// The requested duration (time).
+        duration: f64,
+        /// The time step (time).
+        dt: f64,
+        /// What would have been accepted.
+        expected: &'static str,
     },
     /// A scene edit during the run failed (for example an insertion found no free place).
     #[error("scene edit failed during step {step}: {source}")]

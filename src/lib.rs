@@ -50,7 +50,7 @@ pub use dim::{Dim, VectorOps, D2, D3};
 pub use error::{ConfigError, Error, StepError};
 pub use frame::Frame;
 pub use integrate::{Gear6, Integrator, SymplecticEuler, VelocityVerlet};
-pub use particles::{Flags, Kind, ParticleId, ParticleSpec, Particles};
+pub use particles::{Flags, Kind, ParticleId, ParticleSpec, Particles, MAX_PARTICLES};
 pub use sim::{Simulation, SimulationBuilder};
 
 /// Everything a scene script needs.

@@ -60,6 +60,8 @@ pub struct NeighborList<D: Dim, H, S> {
     /// Bucket offsets: group `g`'s same-chunk pairs, then its cross pairs (see `groups`).
     group_start: Vec<u32>,
     grid: Grid,
+    /// Smallest radius at the last rebuild (infinite before the first, or when empty).
+    min_radius: f64,
 }
 
 #[inline]
@@ -86,6 +88,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
             spare: Vec::new(),
             group_start: Vec::new(),
             grid: Grid::default(),
+            min_radius: f64::INFINITY,
         }
     }
     /// The skin (length).
@@ -114,6 +117,13 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
     #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
     pub(crate) fn pairs_and_groups_mut(&mut self) -> (&mut [PairEntry<H, S>], &[u32]) {
         (&mut self.pairs, &self.group_start)
+    }
+    /// Smallest particle radius at the last rebuild (length; infinite before the first
+    /// rebuild or for an empty store). Insertions and removals invalidate the list, so it
+    /// is current whenever the list is.
+    #[must_use]
+    pub fn min_radius(&self) -> f64 {
+        self.min_radius
     }
     /// Number of rebuilds so far.
     #[must_use]
@@ -201,6 +211,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         self.pairs.clear();
         let n = p.len();
         if n == 0 {
+            self.min_radius = f64::INFINITY;
             self.stale_ids.clear();
             self.group_start.clear();
             self.group_start.push(0);
@@ -304,6 +315,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
         let mut rmax: f64 = 0.0;
+        let mut rmin = f64::INFINITY;
         for (x, r) in p.pos.iter().zip(&p.radius) {
             for k in 0..D::N {
                 let c = x.component(k);
@@ -311,23 +323,45 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
                 hi[k] = hi[k].max(c);
             }
             rmax = rmax.max(*r);
+            rmin = rmin.min(*r);
         }
+        self.min_radius = rmin;
         let mut cell = 2.0 * rmax + self.skin;
         // Keep the number of cells O(N) even for sparse scenes.
         let max_cells = (4 * n).max(64) as f64;
-        loop {
-            let mut total = 1.0;
+        // Cells per axis; `None` when the extent or the cell size is not finite (positions
+        // at +-1e308, radii near f64::MAX): one cell then holds everything, which is slow
+        // (all pairs) but correct and terminates. The builder refuses such a domain by name.
+        let dims_for = |cell: f64| -> Option<[f64; 3]> {
+            let mut d = [1.0; 3];
             for k in 0..D::N {
-                total *= ((hi[k] - lo[k]) / cell).floor() + 1.0;
+                let c = ((hi[k] - lo[k]) / cell).floor() + 1.0;
+                if !c.is_finite() {
+                    return None;
+                }
+                d[k] = c;
             }
-            if total <= max_cells {
-                break;
+            Some(d)
+        };
+        let mut counts = None;
+        while cell.is_finite() {
+            match dims_for(cell) {
+                Some(d) if d[0] * d[1] * d[2] <= max_cells => {
+                    counts = Some(d);
+                    break;
+                }
+                Some(_) => cell *= 1.5,
+                None => break,
             }
-            cell *= 1.5;
         }
         let mut dims = [1usize; 3];
-        for k in 0..D::N {
-            dims[k] = (((hi[k] - lo[k]) / cell).floor() as usize) + 1;
+        match counts {
+            Some(d) => {
+                for k in 0..D::N {
+                    dims[k] = d[k] as usize;
+                }
+            }
+            None => cell = f64::INFINITY,
         }
         self.grid = Grid {
             lo,
@@ -477,6 +511,27 @@ fn half_shell(n: usize) -> Vec<[i64; 3]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_grid_terminates_on_any_extent() {
+        // Issue 10: an infinite extent made the cell-size loop spin forever. Huge finite
+        // extents and radii near f64::MAX now fall back to one cell.
+        use crate::particles::ParticleSpec;
+        use glam::DVec2;
+        for (xs, r) in [
+            ([-1e308, 1e308, 0.0], 0.1),
+            ([-1e300, 1e300, 0.0], 1e307),
+            ([0.0, 1.0, 2.0], 1e308),
+        ] {
+            let mut p = Particles::<crate::D2>::default();
+            for x in xs {
+                p.push(&ParticleSpec::new(DVec2::new(x, 0.0), r), 1.0);
+            }
+            let mut list: NeighborList<crate::D2, (), ()> = NeighborList::new(0.0);
+            list.rebuild(&p);
+            assert_eq!(list.min_radius(), r);
+        }
+    }
 
     #[test]
     fn half_shell_sizes() {

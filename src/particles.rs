@@ -6,6 +6,29 @@
 
 use crate::dim::{Dim, VectorOps};
 
+/// The most particles a scene, a drum part or a grain count may ask for (10^8).
+///
+/// Ids and the pair list's indices are `u32`, so no store can exceed `u32::MAX`; the bound
+/// sits well below that, where the memory of a store (about 260 bytes per particle in 2D
+/// with its pair list, `docs/performance.md`) still fits one machine. Counts above it are
+/// refused by name ([`ConfigError::TooMany`](crate::ConfigError::TooMany)) before anything
+/// is allocated, instead of a capacity overflow or an out-of-memory abort.
+pub const MAX_PARTICLES: usize = 100_000_000;
+
+/// [`ConfigError::TooMany`](crate::ConfigError::TooMany) when `count` exceeds
+/// [`MAX_PARTICLES`].
+pub(crate) fn check_count(what: &'static str, count: usize) -> Result<(), crate::ConfigError> {
+    if count > MAX_PARTICLES {
+        Err(crate::ConfigError::TooMany {
+            what,
+            count,
+            limit: MAX_PARTICLES,
+        })
+    } else {
+        Ok(())
+    }
+}
+
 /// Stable particle identity, never reused within a simulation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct ParticleId(pub u32);

@@ -114,7 +114,7 @@ fn long_run_keeps_mass_exactly_and_never_inserts_into_overlap() {
     assert_eq!(checked_insertions, t.insertions);
     assert!(worst < 1e-13, "{worst}");
     // Booked mass never reaches a raw particle's mass at the end of a step.
-    assert!(sim.breakage().booked_mass() < sim.mass_of(r, 0));
+    assert!(sim.breakage().booked_mass() < sim.mass_of(r, 0).unwrap());
     // Inserted mass equals removed mass minus what is still booked.
     let diff = t.removed_mass - t.inserted_mass - sim.breakage().booked_mass();
     assert!(diff.abs() < 1e-13 * m0, "{diff}");
@@ -140,14 +140,14 @@ fn no_free_place_is_a_clear_error_after_the_retry_budget() {
         .unwrap();
     // Book dust by breaking the grain and its largest fragments.
     let mut queue = vec![ParticleId(0)];
-    while sim.breakage().booked_mass() < sim.mass_of(0.03, 0) {
+    while sim.breakage().booked_mass() < sim.mass_of(0.03, 0).unwrap() {
         let id = queue
             .pop()
             .expect("the grain's mass exceeds a raw particle's");
         let ev = WeibullBreakage::fracture(&mut sim, id, DVec2::Y, 0.0).unwrap();
         queue.extend(ev.fragments.iter().filter_map(|f| f.id));
     }
-    assert!(sim.breakage().booked_mass() >= sim.mass_of(0.03, 0));
+    assert!(sim.breakage().booked_mass() >= sim.mass_of(0.03, 0).unwrap());
     let mut err = None;
     for _ in 0..10 {
         if let Err(e) = sim.step() {

@@ -99,11 +99,13 @@ impl DrumRim {
     /// The wall disks, in order of increasing polar angle.
     ///
     /// # Errors
-    /// [`ConfigError::InvalidParameter`] for a non-positive radius, fewer than 3 disks, a
+    /// [`ConfigError::TooMany`] for more than [`MAX_PARTICLES`](crate::MAX_PARTICLES)
+    /// disks; [`ConfigError::InvalidParameter`] for a non-positive radius, fewer than 3 disks, a
     /// roughness outside `[0, 1)`, a non-finite centre or angle, or radii so uneven that no
     /// touching ring closes.
     pub fn build(&self) -> Result<Vec<ParticleSpec<D2>>, ConfigError> {
         positive("rim radius", self.radius)?;
+        crate::particles::check_count("rim count", self.count)?;
         if self.count < 3 {
             return Err(ConfigError::InvalidParameter {
                 name: "rim count",
@@ -230,12 +232,20 @@ impl Lifters {
     pub fn disk_radius(&self) -> f64 {
         self.particle_radius.unwrap_or(0.5 * self.width)
     }
-    /// Columns and rows of one bar.
+    /// Columns and rows of one bar (each saturates at `usize::MAX` for absurd ratios of
+    /// size to disk radius; [`Self::build`] refuses more than
+    /// [`MAX_PARTICLES`](crate::MAX_PARTICLES) disks in all).
     #[must_use]
     pub fn grid(&self) -> (usize, usize) {
+        let (cols, rows) = self.grid_f64();
+        (cols as usize, rows as usize)
+    }
+
+    /// Columns and rows as `f64` (no overflow in their product).
+    fn grid_f64(&self) -> (f64, f64) {
         let r = self.disk_radius();
-        let cols = ((self.width / (2.0 * r)).round() as usize).max(1);
-        let rows = ((self.height / (2.0 * r)).round() as usize).max(1);
+        let cols = (self.width / (2.0 * r)).round().max(1.0);
+        let rows = (self.height / (2.0 * r)).round().max(1.0);
         (cols, rows)
     }
 
@@ -243,8 +253,9 @@ impl Lifters {
     /// for a smooth drum of inner radius `drum_radius`) about `centre`.
     ///
     /// # Errors
-    /// [`ConfigError::InvalidParameter`] for non-positive sizes, or a bar that would reach
-    /// the drum centre.
+    /// [`ConfigError::InvalidParameter`] for non-positive sizes, more than
+    /// [`MAX_PARTICLES`](crate::MAX_PARTICLES) disks in all (`lifter disks`), or a bar that
+    /// would reach the drum centre; [`ConfigError::TooMany`] for more bars than that.
     pub fn build(
         &self,
         rim: &[ParticleSpec<D2>],
@@ -258,6 +269,16 @@ impl Lifters {
         positive("lifter width", self.width)?;
         positive("lifter particle radius", self.disk_radius())?;
         positive("drum radius", drum_radius)?;
+        crate::particles::check_count("lifter count", self.count)?;
+        let (c, r) = self.grid_f64();
+        let disks = c * r * self.count as f64;
+        if !(disks <= crate::particles::MAX_PARTICLES as f64) {
+            return Err(ConfigError::InvalidParameter {
+                name: "lifter disks",
+                value: disks,
+                expected: "at most MAX_PARTICLES disks in all bars (a disk radius not far below the bar size)",
+            });
+        }
         let r = self.disk_radius();
         let (cols, rows) = self.grid();
         let step = 2.0 * r * (1.0 + GAP);

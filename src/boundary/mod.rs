@@ -95,11 +95,34 @@ impl<D: Dim> Plane<D> {
         })
     }
     /// Sets the translation velocity.
-    #[must_use]
-    pub fn with_velocity(mut self, velocity: D::Vector) -> Self {
+    ///
+    /// # Errors
+    /// [`ConfigError::InvalidParameter`] named `plane velocity` for a non-finite component
+    /// (a NaN velocity would make the plane vanish: its overlap test is false for NaN).
+    pub fn with_velocity(mut self, velocity: D::Vector) -> Result<Self, ConfigError> {
+        if !velocity.is_finite() {
+            return Err(ConfigError::InvalidParameter {
+                name: "plane velocity",
+                value: first_non_finite(velocity),
+                expected: "finite components",
+            });
+        }
         self.velocity = velocity;
-        self
+        Ok(self)
     }
+}
+
+/// `true` when `x` is 1 within 1e-9 (false for NaN).
+fn near_one(x: f64) -> bool {
+    (x - 1.0).abs() <= 1e-9
+}
+
+/// The first non-finite component of `v` (NaN when all are finite, for messages).
+pub(crate) fn first_non_finite<V: VectorOps>(v: V) -> f64 {
+    (0..V::COMPONENTS)
+        .map(|k| v.component(k))
+        .find(|c| !c.is_finite())
+        .unwrap_or(f64::NAN)
 }
 
 impl<D: Dim> Wall<D> for Plane<D> {
@@ -141,6 +164,61 @@ impl<D: Dim> WallShape<D> {
             Self::Cylinder(w) => w.touch(t, centre, radius),
             Self::Custom(w) => w.touch(t, centre, radius),
         }
+    }
+    /// Checks the wall's parameters again (the fields of [`Plane`] and [`Cylinder`] are
+    /// public, so a wall can be changed after its constructor checked it); `index` names the
+    /// wall in the error. A user wall is checked for a finite, non-negative
+    /// [`Wall::max_speed`].
+    ///
+    /// # Errors
+    /// [`ConfigError::InvalidWall`] naming the wall and the parameter.
+    pub fn validate(&self, index: usize) -> Result<(), ConfigError> {
+        let bad = |quantity, value, expected| ConfigError::InvalidWall {
+            wall: index,
+            quantity,
+            value,
+            expected,
+        };
+        let vector = |quantity, v: D::Vector| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(bad(quantity, first_non_finite(v), "finite components"))
+            }
+        };
+        match self {
+            Self::Plane(w) => {
+                vector("point", w.point)?;
+                vector("normal", w.normal)?;
+                let len = w.normal.length();
+                if !near_one(len) {
+                    return Err(bad("normal", len, "a unit normal (length 1)"));
+                }
+                vector("velocity", w.velocity)?;
+            }
+            Self::Cylinder(w) => {
+                vector("centre", w.centre)?;
+                if !(w.radius.is_finite() && w.radius > 0.0) {
+                    return Err(bad("radius", w.radius, "a finite value > 0"));
+                }
+                if !w.omega.is_finite() {
+                    return Err(bad("omega", w.omega, "a finite value"));
+                }
+                if !(w.ramp.is_finite() && w.ramp >= 0.0) {
+                    return Err(bad("ramp", w.ramp, "a finite value >= 0"));
+                }
+                let len = w.axis.length();
+                if !near_one(len) {
+                    return Err(bad("axis", len, "a unit axis (length 1)"));
+                }
+            }
+            Self::Custom(_) => {}
+        }
+        let speed = self.max_speed();
+        if !(speed.is_finite() && speed >= 0.0) {
+            return Err(bad("max_speed", speed, "a finite speed >= 0"));
+        }
+        Ok(())
     }
     /// Dispatches [`Wall::max_speed`].
     #[must_use]

@@ -78,6 +78,17 @@ pub trait Breakage<D: Dim>: Sized + Send + Sync + std::fmt::Debug {
         None
     }
 
+    /// Checks the model against the scene at [`SimulationBuilder::build`](crate::SimulationBuilder::build)
+    /// time: `materials` is the number of materials the scene defines (a model that
+    /// inserts particles of a material must find it there).
+    ///
+    /// # Errors
+    /// A [`ConfigError`](crate::ConfigError) naming the parameter.
+    #[inline]
+    fn validate_scene(&self, _materials: usize) -> Result<(), crate::ConfigError> {
+        Ok(())
+    }
+
     /// Runs after every step; may edit the scene.
     ///
     /// # Errors

@@ -560,7 +560,17 @@ impl<D: Dim, F: Fragmenter> WeibullBreakage<D, F> {
         let Some(feed) = sim.breakage.feed else {
             return Ok(());
         };
-        let m_raw = sim.mass_of(feed.radius, feed.material);
+        // Checked at build time (`validate_scene`); a scene cannot lose materials.
+        let Some(m_raw) = sim.mass_of(feed.radius, feed.material) else {
+            return Err(StepError::Edit {
+                step: sim.step,
+                source: ConfigError::UnknownMaterial {
+                    index: sim.particles.len(),
+                    material: feed.material as usize,
+                    count: sim.densities.len(),
+                },
+            });
+        };
         while sim.breakage.booked_mass >= m_raw {
             let mut found = None;
             for attempt in 1..=feed.max_attempts {
@@ -629,6 +639,19 @@ impl<D: Dim, F: Fragmenter> Breakage<D> for WeibullBreakage<D, F> {
 
     fn min_radius(&self) -> Option<f64> {
         Some(self.sieve_radius)
+    }
+
+    fn validate_scene(&self, materials: usize) -> Result<(), ConfigError> {
+        match self.feed {
+            Some(feed) if feed.material as usize >= materials => {
+                Err(ConfigError::InvalidParameter {
+                    name: "feed material",
+                    value: f64::from(feed.material),
+                    expected: "a material index the scene defines (SimulationBuilder::material)",
+                })
+            }
+            _ => Ok(()),
+        }
     }
 
     fn after_step<L: ContactLaw<D>, I: Integrator<D>>(

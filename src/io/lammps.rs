@@ -37,11 +37,45 @@ struct Snapshot<'a> {
     timestep: i64,
     columns: Vec<&'a str>,
     rows: Vec<(usize, &'a str)>,
+    /// Line and value of `ITEM: NUMBER OF ATOMS` / `NUMBER OF ENTRIES`, when given.
+    declared: Option<(usize, usize)>,
 }
 
 /// Splits a dump into snapshots: timestep, the column names after `ITEM: ATOMS` or
-/// `ITEM: ENTRIES`, and the data lines (with their 1-based line numbers).
+/// `ITEM: ENTRIES`, and the data lines (with their 1-based line numbers). A file without
+/// any snapshot, and a snapshot whose `NUMBER OF ATOMS` / `NUMBER OF ENTRIES` differs from
+/// its rows, are parse errors.
 fn snapshots<'a>(text: &'a str, path: &Path) -> Result<Vec<Snapshot<'a>>, OutputError> {
+    let out = split_snapshots(text, path)?;
+    let err = |line: usize, reason: String| OutputError::Parse {
+        path: path.to_path_buf(),
+        line,
+        reason,
+    };
+    if out.is_empty() {
+        return Err(err(
+            0,
+            "no snapshot (no `ITEM: TIMESTEP` line): empty or not a LAMMPS dump".into(),
+        ));
+    }
+    for snap in &out {
+        if let Some((line, n)) = snap.declared {
+            if n != snap.rows.len() {
+                return Err(err(
+                    line,
+                    format!(
+                        "timestep {}: NUMBER OF ATOMS / ENTRIES says {n}, but {} rows follow",
+                        snap.timestep,
+                        snap.rows.len()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn split_snapshots<'a>(text: &'a str, path: &Path) -> Result<Vec<Snapshot<'a>>, OutputError> {
     let err = |line: usize, reason: String| OutputError::Parse {
         path: path.to_path_buf(),
         line,
@@ -66,7 +100,20 @@ fn snapshots<'a>(text: &'a str, path: &Path) -> Result<Vec<Snapshot<'a>>, Output
                 timestep,
                 columns: Vec::new(),
                 rows: Vec::new(),
+                declared: None,
             });
+        } else if line == "ITEM: NUMBER OF ATOMS" || line == "ITEM: NUMBER OF ENTRIES" {
+            let (m, v) = lines
+                .next()
+                .ok_or_else(|| err(n, format!("missing value of {line}")))?;
+            let count = v
+                .trim()
+                .parse()
+                .map_err(|_| err(m, format!("{line} value {v:?} is not a count")))?;
+            let snap = out
+                .last_mut()
+                .ok_or_else(|| err(n, "data before the first ITEM: TIMESTEP".into()))?;
+            snap.declared = Some((m, count));
         } else if let Some(rest) = line
             .strip_prefix("ITEM: ATOMS")
             .or_else(|| line.strip_prefix("ITEM: ENTRIES"))
@@ -85,7 +132,7 @@ fn snapshots<'a>(text: &'a str, path: &Path) -> Result<Vec<Snapshot<'a>>, Output
                 }
             }
         } else if line.starts_with("ITEM:") {
-            // NUMBER OF ATOMS / ENTRIES, BOX BOUNDS: the values follow; skip them.
+            // BOX BOUNDS and other items: the values follow; skip them.
             while let Some((_, l)) = lines.peek() {
                 if l.trim_start().starts_with("ITEM:") {
                     break;
@@ -97,6 +144,18 @@ fn snapshots<'a>(text: &'a str, path: &Path) -> Result<Vec<Snapshot<'a>>, Output
         }
     }
     Ok(out)
+}
+
+/// A frame time needs a finite, positive `dt`.
+fn check_dt(dt: f64) -> Result<(), OutputError> {
+    if dt.is_finite() && dt > 0.0 {
+        Ok(())
+    } else {
+        Err(OutputError::invalid(
+            "dump dt",
+            format!("dt = {dt}: expected a finite value > 0"),
+        ))
+    }
 }
 
 fn column(snap: &Snapshot<'_>, name: &str) -> Option<usize> {
@@ -131,8 +190,12 @@ fn read_text(path: &Path) -> Result<String, OutputError> {
 /// are flagged driven.
 ///
 /// # Errors
-/// [`OutputError::Io`] when the file cannot be read; [`OutputError::Parse`] for a missing
-/// required column, a row of the wrong length or a value that is not a number.
+/// [`OutputError::Io`] when the file cannot be read; [`OutputError::Parse`] naming the line
+/// and the column for: a missing required column, a row of the wrong length, a value that
+/// is not a number, a radius that is not finite and > 0, a position, velocity or mass that
+/// is not finite (a negative mass), a `type` that is not a whole number, an id listed twice
+/// in one snapshot, a `NUMBER OF ATOMS` that differs from the rows, or a file without any
+/// snapshot. [`OutputError::Invalid`] for a `dt` that is not finite and > 0.
 pub fn read_atoms<D: Dim>(
     path: impl AsRef<Path>,
     dt: f64,
@@ -153,6 +216,7 @@ pub fn parse_atoms<D: Dim>(
     dt: f64,
     driven_types: &[i64],
 ) -> Result<Vec<Frame<D>>, OutputError> {
+    check_dt(dt)?;
     let mut frames = Vec::new();
     for snap in snapshots(text, path)? {
         let need = |name: &str| required_column(&snap, path, "ATOMS", name);
@@ -172,6 +236,8 @@ pub fn parse_atoms<D: Dim>(
             time: snap.timestep as f64 * dt,
             ..Frame::default()
         };
+        // First line of each id in this snapshot (duplicates are refused).
+        let mut seen: HashMap<u32, usize> = HashMap::new();
         for (line, row) in &snap.rows {
             let vals: Vec<&str> = row.split_whitespace().collect();
             if vals.len() != snap.columns.len() {
@@ -188,24 +254,70 @@ pub fn parse_atoms<D: Dim>(
                     reason: format!("`{}` = {:?} is not a number", snap.columns[k], vals[k]),
                 })
             };
-            let p: Vec<f64> = pos.iter().map(|&k| num(k)).collect::<Result<_, _>>()?;
+            let bad = |k: usize, v: f64, expected: &str| OutputError::Parse {
+                path: path.to_path_buf(),
+                line: *line,
+                reason: format!("`{}` = {v}: expected {expected}", snap.columns[k]),
+            };
+            let finite = |k: usize| -> Result<f64, OutputError> {
+                let v = num(k)?;
+                if v.is_finite() {
+                    Ok(v)
+                } else {
+                    Err(bad(k, v, "a finite number"))
+                }
+            };
+            let p: Vec<f64> = pos.iter().map(|&k| finite(k)).collect::<Result<_, _>>()?;
             let v: Vec<f64> = vel
                 .iter()
-                .map(|k| k.map_or(Ok(0.0), num))
+                .map(|k| k.map_or(Ok(0.0), finite))
                 .collect::<Result<_, _>>()?;
-            let t = kind.map_or(Ok(0.0), num)? as i64;
+            let t = match kind {
+                None => 0,
+                Some(k) => {
+                    let t = num(k)?;
+                    if !(t.fract() == 0.0 && t.abs() < 9.0e15) {
+                        return Err(bad(k, t, "a whole number (an atom type)"));
+                    }
+                    t as i64
+                }
+            };
+            let r = num(radius)?;
+            if !(r.is_finite() && r > 0.0) {
+                return Err(bad(radius, r, "a finite radius > 0"));
+            }
+            let m = match mass {
+                None => 0.0,
+                Some(k) => {
+                    let m = num(k)?;
+                    if !(m.is_finite() && m >= 0.0) {
+                        return Err(bad(k, m, "a finite mass >= 0"));
+                    }
+                    m
+                }
+            };
             let idv = num(id)?;
             let idu = super::whole_u32(idv).ok_or_else(|| OutputError::Parse {
                 path: path.to_path_buf(),
                 line: *line,
                 reason: format!("`id` = {idv} is not an atom id (an integer in [0, 2^32))"),
             })?;
+            if let Some(first) = seen.insert(idu, *line) {
+                return Err(OutputError::Parse {
+                    path: path.to_path_buf(),
+                    line: *line,
+                    reason: format!(
+                        "duplicate `id` {idu} in timestep {} (first on line {first})",
+                        snap.timestep
+                    ),
+                });
+            }
             f.ids.push(ParticleId(idu));
             f.positions.push(D::Vector::from_components(&p));
             f.velocities.push(D::Vector::from_components(&v));
             f.spins.push(D::Angular::ZERO);
-            f.radii.push(num(radius)?);
-            f.masses.push(mass.map_or(Ok(0.0), num)?);
+            f.radii.push(r);
+            f.masses.push(m);
             f.flags.push(if driven_types.contains(&t) {
                 Flags(Flags::DRIVEN)
             } else {
@@ -247,6 +359,7 @@ pub fn parse_local_contacts<D: Dim>(
     dt: f64,
     columns: &LocalColumns,
 ) -> Result<usize, OutputError> {
+    check_dt(dt)?;
     let mut missing = 0;
     for snap in snapshots(text, path)? {
         let need = |name: &str| required_column(&snap, path, "ENTRIES", name);
@@ -290,6 +403,13 @@ pub fn parse_local_contacts<D: Dim>(
                 })
             };
             let (id1, id2, force) = (id(c1)?, id(c2)?, num(cf)?);
+            if !force.is_finite() {
+                return Err(OutputError::Parse {
+                    path: path.to_path_buf(),
+                    line: *line,
+                    reason: format!("column `{}` = {force} is not finite", snap.columns[cf]),
+                });
+            }
             let (Some(&a), Some(&b)) = (index.get(&id1), index.get(&id2)) else {
                 missing += 1;
                 continue;

@@ -397,12 +397,18 @@ fn parse_legacy(text: &str, path: &Path) -> Result<Parsed, OutputError> {
     if !magic.starts_with("# vtk DataFile") {
         return Err(err(1, "not a VTK legacy file".into()));
     }
-    let (_, title) = next("the title")?;
-    let time = title
-        .split("t = ")
-        .nth(1)
-        .and_then(|t| t.trim().parse().ok())
-        .unwrap_or(0.0);
+    let (tn, title) = next("the title")?;
+    // The writers put `t = <time>` in the title; a title without it (another tool's file)
+    // reads as t = 0, one with an unreadable or non-finite time is an error.
+    let time = match title.split("t = ").nth(1) {
+        None => 0.0,
+        Some(t) => t
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|t| t.is_finite())
+            .ok_or_else(|| err(tn, format!("time `t = {}` is not a finite number", t.trim())))?,
+    };
     let (n, ascii) = next("ASCII")?;
     if ascii.trim() != "ASCII" {
         return Err(err(n, format!("expected ASCII, found {ascii:?}")));
@@ -483,22 +489,94 @@ fn parse_legacy(text: &str, path: &Path) -> Result<Parsed, OutputError> {
     Ok(out)
 }
 
+/// Refuses a frame read from a file with a non-finite or non-positive radius, a non-finite
+/// position, velocity or mass, a negative mass, or an id listed twice (named by field and
+/// point index; the values of a VTK array are not tied to one line).
+fn check_frame<D: Dim>(f: &Frame<D>, path: &Path) -> Result<(), OutputError> {
+    let bad = |reason: String| OutputError::Parse {
+        path: path.to_path_buf(),
+        line: 0,
+        reason,
+    };
+    for i in 0..f.positions.len() {
+        let r = f.radii[i];
+        if !(r.is_finite() && r > 0.0) {
+            return Err(bad(format!(
+                "point {i}: `radius` = {r}: expected a finite value > 0"
+            )));
+        }
+        if !f.positions[i].is_finite() {
+            return Err(bad(format!(
+                "point {i}: position is not finite: expected finite coordinates"
+            )));
+        }
+        if !f.velocities[i].is_finite() {
+            return Err(bad(format!(
+                "point {i}: `velocity` is not finite: expected finite components"
+            )));
+        }
+        let m = f.masses[i];
+        if !(m.is_finite() && m >= 0.0) {
+            return Err(bad(format!(
+                "point {i}: `mass` = {m}: expected a finite value >= 0"
+            )));
+        }
+    }
+    let mut ids: Vec<(u32, usize)> = f.ids.iter().enumerate().map(|(i, id)| (id.0, i)).collect();
+    ids.sort_unstable();
+    if let Some(w) = ids.windows(2).find(|w| w[0].0 == w[1].0) {
+        return Err(bad(format!(
+            "duplicate `id` {} (points {} and {})",
+            w[0].0, w[0].1, w[1].1
+        )));
+    }
+    Ok(())
+}
+
 /// Reads a particle file written by [`write_particles`] (and optionally the matching
 /// contact file of [`write_contacts`]) back into a frame: time, positions, radii,
 /// masses, ids, driven flags, velocities and, from the contact file, the particle-particle
 /// contacts with their normal and tangential forces (normal and overlap recomputed from
 /// the positions). Spins are not stored and come back as zero.
 ///
+/// The time comes from the title's `t = <time>` (written by [`write_particles`]); a title
+/// without it reads as t = 0.
+///
 /// # Errors
 /// [`OutputError::Io`] / [`OutputError::Parse`] for unreadable or malformed files, a
-/// missing `radius` array, or a contact file whose points do not match.
+/// missing `radius` array, a title time that is not a finite number, a radius that is not
+/// finite and > 0, a position, velocity, mass or contact force that is not finite, a
+/// negative mass, an id listed twice, or a contact file whose points do not match.
 pub fn read_frame<D: Dim>(
     particles: impl AsRef<Path>,
     contacts: Option<&Path>,
 ) -> Result<Frame<D>, OutputError> {
     let path = particles.as_ref();
     let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
-    let p = parse_legacy(&text, path)?;
+    let contact_text = match contacts {
+        Some(cpath) => {
+            Some(std::fs::read_to_string(cpath).map_err(|e| OutputError::io(cpath, e))?)
+        }
+        None => None,
+    };
+    parse_frame(
+        &text,
+        path,
+        contacts.zip(contact_text.as_deref()).map(|(p, t)| (t, p)),
+    )
+}
+
+/// As [`read_frame`], from text already in memory: the particle file's text (`path` only
+/// names it in errors) and optionally the contact file's text and name.
+///
+/// # Errors
+/// As [`read_frame`].
+pub fn parse_frame<D: Dim>(
+    text: &str,
+    path: &Path,
+    contacts: Option<(&str, &Path)>,
+) -> Result<Frame<D>, OutputError> {
+    let p = parse_legacy(text, path)?;
     let n = p.points.len();
     let get = |name: &str| {
         p.arrays
@@ -552,9 +630,9 @@ pub fn read_frame<D: Dim>(
         Some((_, v)) => v.chunks(3).take(n).map(vec_of).collect(),
         None => vec![D::Vector::ZERO; n],
     };
-    if let Some(cpath) = contacts {
-        let text = std::fs::read_to_string(cpath).map_err(|e| OutputError::io(cpath, e))?;
-        let c = parse_legacy(&text, cpath)?;
+    check_frame(&f, path)?;
+    if let Some((text, cpath)) = contacts {
+        let c = parse_legacy(text, cpath)?;
         let bad = |reason: String| OutputError::Parse {
             path: cpath.to_path_buf(),
             line: 0,
@@ -597,6 +675,12 @@ pub fn read_frame<D: Dim>(
                 normal_force: fnorm[k],
                 tangential_force: ft.map_or(D::Vector::ZERO, |t| vec_of(&t[3 * k..3 * k + 3])),
             });
+            let c = f.contacts.last().map_or(0.0, |c| {
+                c.normal_force + c.tangential_force.component_sum()
+            });
+            if !c.is_finite() {
+                return Err(bad(format!("contact {k}: force is not finite")));
+            }
         }
     }
     Ok(f)

@@ -14,6 +14,11 @@ use rand::SeedableRng;
 /// Default number of time steps per contact time of the stiffest contact.
 pub const DEFAULT_STEPS_PER_CONTACT: f64 = 50.0;
 
+/// Default of [`SimulationBuilder::max_dt_reduction`]: the automatic time step may be at
+/// most this many times below the stiffest contact's own step (its duration over the steps
+/// per contact) before the builder refuses it.
+pub const DEFAULT_MAX_DT_REDUCTION: f64 = 1000.0;
+
 /// Builder for a [`Simulation`]; every setting is validated by [`SimulationBuilder::build`].
 #[derive(Debug)]
 pub struct SimulationBuilder<D: Dim, L, I, B = NoBreakage> {
@@ -33,6 +38,7 @@ pub struct SimulationBuilder<D: Dim, L, I, B = NoBreakage> {
     pub(super) lever_arm: LeverArm,
     pub(super) allow_initial_overlap: bool,
     pub(super) min_radius_hint: Option<f64>,
+    pub(super) max_dt_reduction: f64,
 }
 
 impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>> SimulationBuilder<D, L, I, NoBreakage> {
@@ -54,6 +60,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>> SimulationBuilder<D, L, I, NoBr
             lever_arm: LeverArm::default(),
             allow_initial_overlap: false,
             min_radius_hint: None,
+            max_dt_reduction: DEFAULT_MAX_DT_REDUCTION,
         }
     }
 }
@@ -79,6 +86,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
             lever_arm: self.lever_arm,
             allow_initial_overlap: self.allow_initial_overlap,
             min_radius_hint: self.min_radius_hint,
+            max_dt_reduction: self.max_dt_reduction,
         }
     }
     /// Density of material 0 (mass / length^3; default 2.5 g cm^-3).
@@ -182,6 +190,20 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
         self
     }
 
+    /// How far the automatically chosen time step may fall below the stiffest contact's own
+    /// step (its duration over [`Self::steps_per_contact`]) because of another bound (the
+    /// integrator's limit for a tangential or normal dashpot, a tenth of the smallest radius
+    /// per step at the fastest boundary speed). Default [`DEFAULT_MAX_DT_REDUCTION`] (1000);
+    /// `f64::INFINITY` accepts any reduction. A larger reduction stops
+    /// [`Self::build`] with [`ConfigError::TimeStepCollapsed`] naming the bound (a
+    /// `gamma_t = 1e12` or an angular speed of 1e12 would otherwise shrink dt to 3e-13 s
+    /// without a word). An explicit [`Self::dt`] is not subject to it.
+    #[must_use]
+    pub fn max_dt_reduction(mut self, factor: f64) -> Self {
+        self.max_dt_reduction = factor;
+        self
+    }
+
     fn validate_particles(&self) -> Result<(), ConfigError> {
         let bad = |index, quantity, value, expected| ConfigError::InvalidParticle {
             index,
@@ -189,6 +211,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
             value,
             expected,
         };
+        crate::particles::check_count("particles", self.specs.len())?;
         for (i, s) in self.specs.iter().enumerate() {
             if !(s.radius.is_finite() && s.radius > 0.0) {
                 return Err(bad(i, "radius", s.radius, "a finite value > 0"));
@@ -213,7 +236,31 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
         Ok(())
     }
 
+    /// Refuses a free particle that overlaps a wall (as [`Simulation::insert`] does).
+    fn check_wall_overlaps(&self, p: &Particles<D>) -> Result<(), ConfigError> {
+        if self.allow_initial_overlap {
+            return Ok(());
+        }
+        for i in 0..p.len() {
+            if p.flags[i].is_driven() {
+                // Driven particles do not contact walls.
+                continue;
+            }
+            for (w, wall) in self.walls.iter().enumerate() {
+                if let Some(t) = wall.touch(0.0, p.pos[i], p.radius[i]) {
+                    return Err(ConfigError::InitialWallOverlap {
+                        particle: i,
+                        wall: w,
+                        overlap: t.overlap,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn check_overlaps(&self, p: &Particles<D>) -> Result<(), ConfigError> {
+        self.check_wall_overlaps(p)?;
         if self.allow_initial_overlap || p.len() < 2 {
             return Ok(());
         }
@@ -262,13 +309,37 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
         if let Some(r) = self.min_radius_hint {
             positive("min_radius", r)?;
         }
+        if !(self.max_dt_reduction >= 1.0) {
+            return Err(ConfigError::InvalidParameter {
+                name: "max_dt_reduction",
+                value: self.max_dt_reduction,
+                expected: "a factor >= 1 (f64::INFINITY for no bound)",
+            });
+        }
+        for (w, wall) in self.walls.iter().enumerate() {
+            wall.validate(w)?;
+        }
+        self.breakage.validate_scene(self.densities.len())?;
         // The breakage model's smallest fragment joins the hint (time step for fragments).
         if let Some(r) = self.breakage.min_radius() {
             positive("breakage min_radius", r)?;
             self.min_radius_hint = Some(self.min_radius_hint.map_or(r, |h| h.min(r)));
         }
         self.validate_particles()?;
+        if let Some(r) = self.min_radius_hint {
+            let rho_min = self.densities.iter().copied().fold(f64::INFINITY, f64::min);
+            let mass = rho_min * D::volume(r, self.thickness);
+            if check_mass::<D>(r, mass).is_err() {
+                return Err(ConfigError::InvalidParameter {
+                    name: "min_radius",
+                    value: r,
+                    expected: "a radius whose mass and moment of inertia are finite and > 0",
+                });
+            }
+        }
+        check_extent::<D>(&self.specs)?;
         let mut specs = self.specs;
+        let mut in_group = vec![false; specs.len()];
         for (members, motion) in &self.groups {
             motion.validate()?;
             for &m in members {
@@ -277,12 +348,25 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
                     value: m as f64,
                     expected: "an index of an added particle",
                 })?;
+                if std::mem::replace(&mut in_group[m], true) {
+                    return Err(ConfigError::InvalidParameter {
+                        name: "driven_group member",
+                        value: m as f64,
+                        expected: "a particle in at most one driven group, listed once",
+                    });
+                }
                 s.kind = Kind::Driven;
             }
         }
         let mut particles = Particles::<D>::default();
-        for s in &specs {
+        for (i, s) in specs.iter().enumerate() {
             let mass = self.densities[s.material as usize] * D::volume(s.radius, self.thickness);
+            check_mass::<D>(s.radius, mass).map_err(|expected| ConfigError::InvalidParticle {
+                index: i,
+                quantity: "radius",
+                value: s.radius,
+                expected,
+            })?;
             particles.push(s, mass);
         }
         let builder_view = SimulationBuilder {
@@ -340,19 +424,67 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
             allow_overlap: builder_view.allow_initial_overlap,
         };
         sim.check_damping()?;
+        let (limit, bound) = sim.stability_bound();
+        if builder_view.dt.is_none() {
+            let contact_dt = sim
+                .stiffest()
+                .map_or(f64::INFINITY, |t| t.contact_time / builder_view.steps_per_contact);
+            if contact_dt.is_finite() && !(limit * builder_view.max_dt_reduction >= contact_dt) {
+                return Err(ConfigError::TimeStepCollapsed {
+                    dt: limit,
+                    contact_dt,
+                    cause: bound.cause(),
+                    max_reduction: builder_view.max_dt_reduction,
+                });
+            }
+        }
         let recommended = sim.recommended_dt_for(builder_view.steps_per_contact);
         let dt = builder_view.dt.unwrap_or(recommended);
         positive("dt", dt)?;
-        let limit = sim.stability_limit();
         if dt > limit {
             return Err(ConfigError::TimeStepTooLarge {
                 dt,
                 limit,
-                reason: "integrator stability on the stiffest contact",
+                reason: bound.reason(),
             });
         }
         sim.dt = dt;
         sim.initialise();
         Ok(sim)
     }
+}
+
+/// `Ok` when a particle of `radius` and `mass` has a finite, positive mass and moment of
+/// inertia with finite inverses; else what was expected of the radius (a radius of 1e-300
+/// has mass 0, one of 1e200 an infinite mass: both used to surface as a misnamed `dt` or
+/// `gamma_n` error).
+pub(crate) fn check_mass<D: Dim>(radius: f64, mass: f64) -> Result<(), &'static str> {
+    let inertia = D::INERTIA_FACTOR * mass * radius * radius;
+    let ok = |x: f64| x.is_finite() && x > 0.0 && (1.0 / x).is_finite();
+    if ok(mass) && ok(inertia) {
+        Ok(())
+    } else {
+        Err("a radius whose mass and moment of inertia (density x volume) are finite and > 0")
+    }
+}
+
+/// Refuses particle positions whose extent the broad-phase grid cannot cover: the extent
+/// `x_max - x_min` along every axis must be finite (two particles at -1e308 and +1e308 give
+/// an infinite extent).
+fn check_extent<D: Dim>(specs: &[ParticleSpec<D>]) -> Result<(), ConfigError> {
+    for k in 0..D::N {
+        let (lo, hi) = specs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+            let c = s.position.component(k);
+            (lo.min(c), hi.max(c))
+        });
+        let extent = hi - lo;
+        if specs.len() > 1 && !extent.is_finite() {
+            return Err(ConfigError::InvalidParameter {
+                name: "domain extent",
+                value: extent,
+                expected: "particle positions spanning a finite range along every axis",
+            });
+        }
+    }
+    Ok(())
 }

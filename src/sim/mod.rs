@@ -23,7 +23,7 @@ mod kernel;
 #[cfg(feature = "parallel")]
 mod owned;
 
-pub use builder::{SimulationBuilder, DEFAULT_STEPS_PER_CONTACT};
+pub use builder::{SimulationBuilder, DEFAULT_MAX_DT_REDUCTION, DEFAULT_STEPS_PER_CONTACT};
 
 use crate::boundary::{DrivenGroup, WallShape};
 use crate::breakage::{Breakage, NoBreakage};
@@ -207,10 +207,13 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     pub fn thickness(&self) -> f64 {
         self.thickness
     }
-    /// Mass a particle of `radius` and `material` would have.
+    /// Mass a particle of `radius` and `material` would have; `None` for a material the
+    /// scene does not define.
     #[must_use]
-    pub fn mass_of(&self, radius: f64, material: u16) -> f64 {
-        self.densities[material as usize] * D::volume(radius, self.thickness)
+    pub fn mass_of(&self, radius: f64, material: u16) -> Option<f64> {
+        self.densities
+            .get(material as usize)
+            .map(|rho| rho * D::volume(radius, self.thickness))
     }
 
     /// Heap memory held by the simulation's per-particle and per-pair stores (particle
@@ -268,7 +271,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     }
 
     /// Time scales of the stiffest contact the scene can have.
-    fn stiffest(&self) -> Option<crate::contact::ContactTimescale> {
+    pub(crate) fn stiffest(&self) -> Option<crate::contact::ContactTimescale> {
         let m = self.lightest_contact_mass();
         m.is_finite().then(|| self.law.timescale(m))
     }
@@ -303,9 +306,16 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     /// normal mode (spring and dashpot together) gets `1 / (1 / h_spring + 1 / h_damping)`,
     /// a conservative combination of [`Integrator::stability_limit`] and
     /// [`Integrator::damping_limit`] (measured in `tests/hard_cases.rs`); the viscous slip
-    /// mode gets [`Integrator::damping_limit`] of its rate.
+    /// mode gets [`Integrator::damping_limit`] of its rate. A boundary speed that is not a
+    /// number (a user wall's [`Wall::max_speed`](crate::Wall::max_speed), say) gives 0: no
+    /// time step is stable.
     #[must_use]
     pub fn stability_limit(&self) -> f64 {
+        self.stability_bound().0
+    }
+
+    /// [`Self::stability_limit`] and the bound that sets it.
+    pub(crate) fn stability_bound(&self) -> (f64, Bound) {
         let [rate_n, rate_t] = self.law.damping_rates();
         let damping = |rate: f64| {
             if rate > 0.0 {
@@ -314,16 +324,29 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 f64::INFINITY
             }
         };
-        let mut limit = self.stiffest().map_or(f64::INFINITY, |t| {
+        let (mut limit, mut bound) = (f64::INFINITY, Bound::Spring);
+        if let Some(t) = self.stiffest() {
             let spring = self.integrator.stability_limit(t.omega0);
-            let normal = 1.0 / (1.0 / spring + 1.0 / damping(rate_n));
-            normal.min(damping(rate_t))
-        });
-        let speed = self.max_boundary_speed();
-        if speed > 0.0 {
-            limit = limit.min(0.1 * self.min_radius() / speed);
+            let (dn, dt) = (damping(rate_n), damping(rate_t));
+            limit = 1.0 / (1.0 / spring + 1.0 / dn);
+            if dn < spring {
+                bound = Bound::GammaN;
+            }
+            if dt < limit {
+                (limit, bound) = (dt, Bound::GammaT);
+            }
         }
-        limit
+        let speed = self.max_boundary_speed();
+        if speed.is_nan() {
+            return (0.0, Bound::Boundary);
+        }
+        if speed > 0.0 {
+            let b = 0.1 * self.min_radius() / speed;
+            if b < limit {
+                (limit, bound) = (b, Bound::Boundary);
+            }
+        }
+        (limit, bound)
     }
 
     /// Recommended time step: the stiffest contact's duration divided by
@@ -349,12 +372,12 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     /// [`ConfigError::TimeStepTooLarge`] above [`Self::stability_limit`].
     pub fn set_dt(&mut self, dt: f64) -> Result<(), ConfigError> {
         positive("dt", dt)?;
-        let limit = self.stability_limit();
+        let (limit, bound) = self.stability_bound();
         if dt > limit {
             return Err(ConfigError::TimeStepTooLarge {
                 dt,
                 limit,
-                reason: "integrator stability on the stiffest contact",
+                reason: bound.reason(),
             });
         }
         self.integrator.on_dt_change(self.dt, dt);
@@ -479,13 +502,30 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         Ok(())
     }
 
-    /// Runs for (at least) `duration` of simulated time.
+    /// Runs for (at least) `duration` of simulated time: `ceil(duration / dt)` steps.
     ///
     /// # Errors
-    /// The first [`StepError`].
+    /// [`StepError::InvalidDuration`] for a duration that is not a number, negative, or
+    /// longer than [`MAX_RUN_STEPS`] steps (2^53: beyond it neither the step count nor the
+    /// time sum `t + dt` is exact, and the run would not end in any useful time); then no
+    /// step is taken. Otherwise the first [`StepError`] of the run.
     pub fn run_for(&mut self, duration: f64) -> Result<(), StepError> {
-        let n = (duration / self.dt).ceil().max(0.0) as u64;
-        self.run_steps(n)
+        let bad = |expected| StepError::InvalidDuration {
+            duration,
+            dt: self.dt,
+            expected,
+        };
+        if duration.is_nan() {
+            return Err(bad("a number"));
+        }
+        if duration < 0.0 {
+            return Err(bad("a duration >= 0"));
+        }
+        let n = (duration / self.dt).ceil();
+        if !(n <= MAX_RUN_STEPS as f64) {
+            return Err(bad("at most 2^53 steps (see Simulation::run_for)"));
+        }
+        self.run_steps(n as u64)
     }
 
     fn check_finite(&self) -> Result<(), StepError> {
@@ -529,7 +569,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         // any number of threads (see `owned`).
         let deep = self.pair_forces_serial();
         let p = &self.particles;
-        if let Some((i, j, overlap)) = deep {
+        if let (Some((i, j, overlap)), None) = (deep, &self.pending_error) {
             self.pending_error = Some(StepError::Interpenetration {
                 a: p.id[i],
                 b: p.id[j],
@@ -565,22 +605,34 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
             };
             *t = D::Angular::ZERO;
         };
+        // The same pass finds the largest squared speed for the step guard
+        // (`StepError::TooFast`): one more column streamed, no extra sweep.
+        let vel = &p.vel[..n];
+        let mut v2max: f64 = 0.0;
         let moved = match self.neighbor.displacement_reference(n) {
             Some((reference, limit)) => {
                 let mut moved = false;
-                for (row, (x, r)) in rows.zip(p.pos[..n].iter().zip(reference)) {
+                for ((row, (x, r)), v) in rows.zip(p.pos[..n].iter().zip(reference)).zip(vel) {
                     reset(row);
                     moved |= (*x - *r).length_squared() > limit;
+                    v2max = v2max.max(v.length_squared());
                 }
                 moved
             }
             None => {
-                rows.for_each(reset);
+                for (row, v) in rows.zip(vel) {
+                    reset(row);
+                    v2max = v2max.max(v.length_squared());
+                }
                 true
             }
         };
         if moved {
             self.neighbor.rebuild(p);
+        }
+        let reach = 0.5 * self.neighbor.min_radius();
+        if v2max * self.dt * self.dt > reach * reach {
+            self.note_too_fast(reach);
         }
         #[cfg(feature = "parallel")]
         return self.pair_forces_owned();
@@ -618,6 +670,26 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
             }
         }
         deep
+    }
+
+    /// Records [`StepError::TooFast`] for the first particle that moves more than `limit`
+    /// per step (the rare path of the guard in [`Self::pair_forces_serial`]).
+    #[cold]
+    #[inline(never)]
+    fn note_too_fast(&mut self, limit: f64) {
+        let p = &self.particles;
+        let Some(i) = (0..p.len()).find(|&i| p.vel[i].length() * self.dt > limit) else {
+            return;
+        };
+        let speed = p.vel[i].length();
+        self.pending_error = Some(StepError::TooFast {
+            particle: p.id[i],
+            speed,
+            displacement: speed * self.dt,
+            limit,
+            step: self.step,
+            time: self.time,
+        });
     }
 
     fn wall_forces(&mut self) {
@@ -720,6 +792,24 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     /// [`ConfigError::InvalidParticle`], [`ConfigError::UnknownMaterial`] or
     /// [`ConfigError::InsertionOverlap`].
     pub fn insert(&mut self, spec: ParticleSpec<D>) -> Result<ParticleId, ConfigError> {
+        self.validate_spec(&spec)?;
+        if !self.allow_overlap {
+            self.check_free(&spec)?;
+        }
+        let mass = self.densities[spec.material as usize] * D::volume(spec.radius, self.thickness);
+        builder::check_mass::<D>(spec.radius, mass).map_err(|expected| {
+            ConfigError::InvalidParticle {
+                index: self.particles.len(),
+                quantity: "radius",
+                value: spec.radius,
+                expected,
+            }
+        })?;
+        self.insert_with_mass(spec, mass)
+    }
+
+    /// Radius, state and material of a particle to insert.
+    fn validate_spec(&self, spec: &ParticleSpec<D>) -> Result<(), ConfigError> {
         let index = self.particles.len();
         let bad = |quantity, value, expected| ConfigError::InvalidParticle {
             index,
@@ -740,11 +830,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 count: self.densities.len(),
             });
         }
-        if !self.allow_overlap {
-            self.check_free(&spec)?;
-        }
-        let mass = self.mass_of(spec.radius, spec.material);
-        self.insert_with_mass(spec, mass)
+        Ok(())
     }
 
     /// Whether [`Self::insert`] accepts overlapping particles.
@@ -778,22 +864,28 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     }
 
     /// Inserts a particle with an explicit mass (for exact mass bookkeeping of fragments).
+    /// The particle is not checked for overlaps (fragments are born inside their parent).
     ///
     /// # Errors
-    /// [`ConfigError::InvalidParticle`] for a non-positive mass.
+    /// [`ConfigError::InvalidParticle`] for an invalid radius or state, or a mass (or the
+    /// moment of inertia it gives) that is not finite and > 0;
+    /// [`ConfigError::UnknownMaterial`]; [`ConfigError::TooMany`] above
+    /// [`crate::MAX_PARTICLES`].
     pub fn insert_with_mass(
         &mut self,
         spec: ParticleSpec<D>,
         mass: f64,
     ) -> Result<ParticleId, ConfigError> {
-        if !(mass.is_finite() && mass > 0.0) {
+        self.validate_spec(&spec)?;
+        if builder::check_mass::<D>(spec.radius, mass).is_err() {
             return Err(ConfigError::InvalidParticle {
                 index: self.particles.len(),
                 quantity: "mass",
                 value: mass,
-                expected: "a finite value > 0",
+                expected: "a finite value > 0 with a finite, positive moment of inertia",
             });
         }
+        crate::particles::check_count("particles", self.particles.len() + 1)?;
         let id = self.particles.push(&spec, mass);
         self.integrator.on_push(&self.particles, self.dt);
         self.neighbor.invalidate();
@@ -968,6 +1060,46 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
             masses: p.mass.clone(),
             flags: p.flags.clone(),
             contacts,
+        }
+    }
+}
+
+/// The longest run [`Simulation::run_for`] accepts, in steps (2^53, the largest count an
+/// `f64` represents exactly).
+pub const MAX_RUN_STEPS: u64 = 1 << 53;
+
+/// What sets the stability limit (see [`Simulation::stability_limit`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Bound {
+    /// The integrator's bound on the stiffest contact's spring.
+    Spring,
+    /// The normal dashpot.
+    GammaN,
+    /// The tangential (slip) dashpot.
+    GammaT,
+    /// A tenth of the smallest radius per step at the fastest boundary.
+    Boundary,
+}
+
+impl Bound {
+    /// The reason of [`ConfigError::TimeStepTooLarge`].
+    pub(crate) fn reason(self) -> &'static str {
+        match self {
+            Self::Spring => "integrator stability on the stiffest contact",
+            Self::GammaN => "integrator stability of the normal dashpot (gamma_n)",
+            Self::GammaT => "integrator stability of the tangential dashpot (gamma_t)",
+            Self::Boundary => {
+                "boundary speed: at most a tenth of the smallest radius per step"
+            }
+        }
+    }
+    /// The cause of [`ConfigError::TimeStepCollapsed`].
+    pub(crate) fn cause(self) -> &'static str {
+        match self {
+            Self::Spring => "the stiffest contact",
+            Self::GammaN => "gamma_n",
+            Self::GammaT => "gamma_t",
+            Self::Boundary => "boundary speed",
         }
     }
 }

@@ -339,6 +339,10 @@ impl BallMill {
             });
         }
         self.grain_radius.validate()?;
+        crate::particles::check_count("rim count", self.rim_particles)?;
+        if let GrainAmount::Count(n) = self.amount {
+            crate::particles::check_count("grain count", n)?;
+        }
         if let GrainAmount::Fill(f) = self.amount {
             if !(f > 0.0 && f <= 0.6) {
                 return Err(ConfigError::InvalidParameter {
@@ -437,6 +441,18 @@ impl BallMill {
             .sum();
         let free_area = PI * inner_radius * inner_radius - lifter_area;
         let mut rng = rand_pcg::Pcg64::seed_from_u64(self.seed ^ 0x9e37_79b9_7f4a_7c15);
+        if let GrainAmount::Fill(f) = self.amount {
+            // Upper bound of the grains the fill can take (all of the smallest radius).
+            let r = self.grain_radius.min();
+            let most = f * free_area / (PI * r * r);
+            if !(most <= crate::particles::MAX_PARTICLES as f64) {
+                return Err(ConfigError::TooMany {
+                    what: "grain count",
+                    count: most as usize,
+                    limit: crate::particles::MAX_PARTICLES,
+                });
+            }
+        }
         let radii = self.draw_radii(free_area, &mut rng);
         let grain_area: f64 = radii.iter().map(|r| PI * r * r).sum();
         if radii.is_empty() {
