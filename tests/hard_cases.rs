@@ -69,6 +69,7 @@ fn spring_mode_growth<I: Integrator<D2>>(integ: I, gamma_n: f64, omega_h: f64) -
         .wall(Plane::new(DVec2::new(0.0, top), -DVec2::Y).unwrap())
         .wall(Plane::new(DVec2::new(0.0, top), -DVec2::Y).unwrap())
         .particle(ParticleSpec::new(DVec2::new(0.0, R - pre + 1e-5), R))
+        .allow_initial_overlap(true) // resting in the wall on purpose
         .build()
         .unwrap();
     let (mut first, mut last) = (0.0f64, 0.0f64);
@@ -165,6 +166,7 @@ fn slip_mode_growth<I: Integrator<D2>>(integ: I, h_rate: f64) -> f64 {
             .gravity(DVec2::new(0.0, -G))
             .wall(Plane::new(DVec2::ZERO, DVec2::Y).unwrap())
             .particle(ParticleSpec::new(DVec2::new(0.0, R - xi), R).with_velocity(DVec2::X * 1e-3))
+            .allow_initial_overlap(true) // resting in the wall on purpose
             .build()
             .unwrap();
     let slip = |s: &Simulation<D2, Unchecked<PaperLaw>, I>| {
@@ -261,6 +263,7 @@ fn run_beyond_the_limit_stops_with_a_named_error() {
             .wall(Plane::new(DVec2::new(0.0, top), -DVec2::Y).unwrap())
             .wall(Plane::new(DVec2::new(0.0, top), -DVec2::Y).unwrap())
             .particle(ParticleSpec::new(DVec2::new(0.0, R - 0.004 + 1e-5), R))
+            .allow_initial_overlap(true) // resting in the wall on purpose
             .build()
             .unwrap();
     let err = sim.run_steps(100_000).unwrap_err();
@@ -596,6 +599,7 @@ fn incline<L: ContactLaw<D2>>(law: L, tan_theta: f64) -> (f64, f64, f64) {
         .gravity(DVec2::new(G * theta.sin(), -G * theta.cos()))
         .wall(Plane::new(DVec2::ZERO, DVec2::Y).unwrap())
         .particle(ParticleSpec::new(DVec2::new(0.0, R - xi), R))
+        .allow_initial_overlap(true) // resting in the wall on purpose
         .build()
         .unwrap();
     sim.run_for(0.01).unwrap();

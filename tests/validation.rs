@@ -309,7 +309,8 @@ fn time_step_above_the_stability_limit() {
     // a moving wall limits the step too: 0.1 R per step at its speed
     let fast = Plane::new(DVec2::new(0.0, -1.0), DVec2::Y)
         .unwrap()
-        .with_velocity(DVec2::new(1.0e5, 0.0));
+        .with_velocity(DVec2::new(1.0e5, 0.0))
+        .unwrap();
     let sim = one_disk().wall(fast).build().unwrap();
     assert!(sim.stability_limit() <= 0.1 * 0.1 / 1.0e5 * (1.0 + 1e-12));
 }
