@@ -65,6 +65,11 @@ fn main() {
         }
         Command::Run(o) => o,
     };
+    // An unwritable output folder fails now, not after the mill was built and run.
+    if let Err(e) = probe_output(&opts.out) {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
     let result = match opts.integrator {
         IntegratorChoice::Gear6 => with_breakage(&opts, Gear6::new()),
         IntegratorChoice::Verlet => with_breakage(&opts, VelocityVerlet::new()),
@@ -77,6 +82,15 @@ fn main() {
             std::process::exit(1);
         }
     }
+}
+
+/// Creates `dir` and a probe file in it (removed again): fails early on an unwritable folder.
+fn probe_output(dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let probe = dir.join(".write_probe");
+    std::fs::File::create(&probe).map_err(|e| format!("cannot write {}: {e}", probe.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
 }
 
 /// What the run loop needs to know about a breakage model.

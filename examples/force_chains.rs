@@ -153,6 +153,8 @@ fn main() {
 }
 
 fn run(o: &Opts) -> Result<String, Box<dyn std::error::Error>> {
+    // The output folder first: an unwritable one fails before the scene is built and run.
+    std::fs::create_dir_all(&o.out)?;
     let params = ChainParams::default()
         .with_threshold(o.threshold)
         .with_min_angle_deg(o.angle)

@@ -1108,6 +1108,20 @@ fn write_svg(rows: &[Row], path: &std::path::Path) -> std::io::Result<()> {
     std::fs::write(path, s)
 }
 
+/// The output names inside `dir`.
+const OUTPUTS: [&str; 3] = ["work_precision.csv", "work_precision.svg", "work_precision.txt"];
+
+/// Creates `dir` and each output file (empty; overwritten at the end), so that an
+/// unwritable folder fails before the sweeps.
+fn check_outputs(dir: &std::path::Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    for name in OUTPUTS {
+        let p = dir.join(name);
+        std::fs::File::create(&p).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    }
+    Ok(())
+}
+
 fn main() {
     let opts = match parse_args() {
         Ok(o) => o,
@@ -1116,6 +1130,12 @@ fn main() {
             std::process::exit(2);
         }
     };
+    // Check the outputs before computing (an unwritable --out used to fail only after the
+    // sweeps, 14 s of work and more).
+    if let Err(e) = check_outputs(&opts.out) {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
     let wall0 = wall_seconds();
     let (ns, min_cpu, bed_t, col_t, n_ref) = if opts.quick {
         (log_spaced(5.0, 200.0, 5), 0.0, 0.005, 0.3, 4000.0)

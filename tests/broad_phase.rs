@@ -170,7 +170,9 @@ fn wall_history_follows_ids_across_removal() {
     let law = CundallStrack::default();
     let mut b = Simulation::<D2, _, _>::builder(law, VelocityVerlet::new())
         .gravity(DVec2::new(0.0, -981.0))
-        .wall(Plane::new(DVec2::ZERO, DVec2::Y).unwrap());
+        .wall(Plane::new(DVec2::ZERO, DVec2::Y).unwrap())
+        // the disks start pressed into the floor on purpose
+        .allow_initial_overlap(true);
     for k in 0..4 {
         // alternating slip directions give histories of opposite signs
         let vx = if k % 2 == 0 { 0.3 } else { -0.3 };

@@ -249,7 +249,9 @@ fn builder_refuses_dt_beyond_the_limit() {
 /// silently: the amplitude explodes within a few steps and the run stops with a named
 /// error once the disk penetrates a wall by more than its radius
 /// (`StepError::WallPenetration`, a guard added for this case; before it, the disk rattled
-/// between the walls at some 500 cm/s for ever, from rest, without any error).
+/// between the walls at some 500 cm/s for ever, from rest, without any error). Since
+/// issue 10 the step guard usually names it first (`StepError::TooFast`: 0.076 cm per step
+/// at 616 cm/s, more than half the radius, at step 7).
 #[test]
 fn run_beyond_the_limit_stops_with_a_named_error() {
     let m = disk_mass(R);
@@ -270,7 +272,9 @@ fn run_beyond_the_limit_stops_with_a_named_error() {
     assert!(
         matches!(
             err,
-            StepError::WallPenetration { particle, .. } | StepError::NonFinite { particle, .. }
+            StepError::WallPenetration { particle, .. }
+                | StepError::NonFinite { particle, .. }
+                | StepError::TooFast { particle, .. }
                 if particle == ParticleId(0)
         ),
         "{err}"

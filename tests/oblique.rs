@@ -126,6 +126,7 @@ fn rolling<D: Dim, L: ContactLaw<D>, I: Integrator<D>>(law: L, integ: I, lever: 
         .gravity(up * -981.0)
         .lever_arm(lever)
         .wall(Plane::new(D::Vector::ZERO, up).unwrap())
+        .allow_initial_overlap(true) // resting at its static overlap on purpose
         .particle(
             ParticleSpec::new(up * (r - xi), r)
                 .with_velocity(x * v)

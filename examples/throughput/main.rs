@@ -25,17 +25,26 @@ USAGE: cargo run --release --example throughput -- [OPTIONS]
 
 OPTIONS:
   --scene box|drum       box: bed in a box of plane walls; drum: the LAMMPS drum (default drum)
-  --n N                  number of mobile disks (default 1000)
-  --steps S              timed steps (default 1e8 / N, at least 1000)
-  --warm W               untimed warm-up steps at the production dt (default 2000)
+  --n N                  number of mobile disks (default 1000; 2 to 1e7)
+  --steps S              timed steps (default 1e8 / N, at least 1000; at most 1e12)
+  --warm W               untimed warm-up steps at the production dt (default 2000; at
+                         most 1e12)
   --integrator NAME      verlet | gear6 | euler (default verlet)
-  --threads T            worker threads (> 1 needs the `parallel` feature; default 1)
+  --threads T            worker threads (> 1 needs the `parallel` feature; default 1; at
+                         most 1024)
   --lammps-data FILE     drum only: start from a LAMMPS write_data file (in.drum_prep)
                          instead of settling in grist
   --help                 this text
 
 OUTPUT: one JSON line with n, steps, seconds, particle_steps_per_s, contacts_per_particle,
 bytes_per_particle, integrator, threads (and scene details).";
+
+/// Largest `--n` accepted.
+const MAX_N: usize = 10_000_000;
+/// Largest `--steps` / `--warm` accepted.
+const MAX_STEPS: u64 = 1_000_000_000_000;
+/// Largest `--threads` accepted.
+const MAX_THREADS: usize = 1024;
 
 #[derive(Clone, Debug)]
 struct Options {
@@ -99,8 +108,24 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
     if o.n < 2 {
         return Err("--n must be at least 2".into());
     }
+    // Bounds checked before anything is allocated or run: `--n 1e30` used to run out of
+    // memory after a long silence, `--steps 1e30` to saturate to a run that never ends.
+    if o.n > MAX_N {
+        return Err(format!(
+            "--n {} is above the bound {MAX_N} (about 3 GB of particle and pair storage)",
+            o.n
+        ));
+    }
+    for (name, v) in [("--steps", o.steps.unwrap_or(0)), ("--warm", o.warm)] {
+        if v > MAX_STEPS {
+            return Err(format!("{name} {v} is above the bound {MAX_STEPS}"));
+        }
+    }
     if o.threads == 0 {
         return Err("--threads must be at least 1".into());
+    }
+    if o.threads > MAX_THREADS {
+        return Err(format!("--threads {} is above the bound {MAX_THREADS}", o.threads));
     }
     if o.threads > 1 && !cfg!(feature = "parallel") {
         return Err("--threads > 1 needs the `parallel` feature (--features parallel)".into());
