@@ -228,6 +228,17 @@ pub enum StepError {
         /// What would have been accepted.
         expected: &'static str,
     },
+    /// The simulated time `t + dt` is not finite (a huge `dt` in a scene without a
+    /// stability bound, such as an empty one); no step was taken.
+    #[error("step {step}: time t = {time} s + dt = {dt} s is not finite")]
+    TimeOverflow {
+        /// Step counter.
+        step: u64,
+        /// Simulated time before the step.
+        time: f64,
+        /// The time step.
+        dt: f64,
+    },
     /// A scene edit during the run failed (for example an insertion found no free place).
     #[error("scene edit failed during step {step}: {source}")]
     Edit {

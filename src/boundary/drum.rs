@@ -253,7 +253,8 @@ impl Lifters {
     /// for a smooth drum of inner radius `drum_radius`) about `centre`.
     ///
     /// # Errors
-    /// [`ConfigError::InvalidParameter`] for non-positive sizes, more than
+    /// [`ConfigError::InvalidParameter`] for non-positive sizes, a disk radius not below the
+    /// drum radius, a non-finite angle, more than
     /// [`MAX_PARTICLES`](crate::MAX_PARTICLES) disks in all (`lifter disks`), or a bar that
     /// would reach the drum centre; [`ConfigError::TooMany`] for more bars than that.
     pub fn build(
@@ -270,6 +271,20 @@ impl Lifters {
         positive("lifter particle radius", self.disk_radius())?;
         positive("drum radius", drum_radius)?;
         crate::particles::check_count("lifter count", self.count)?;
+        if self.disk_radius() >= drum_radius {
+            return Err(ConfigError::InvalidParameter {
+                name: "lifter particle radius",
+                value: self.disk_radius(),
+                expected: "a radius below the drum radius",
+            });
+        }
+        if !self.angle.is_finite() {
+            return Err(ConfigError::InvalidParameter {
+                name: "lifter angle",
+                value: self.angle,
+                expected: "a finite angle",
+            });
+        }
         let (c, r) = self.grid_f64();
         let disks = c * r * self.count as f64;
         if !(disks <= crate::particles::MAX_PARTICLES as f64) {

@@ -465,9 +465,18 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     /// [`StepError::NonFinite`] naming the first particle whose state became non-finite,
     /// [`StepError::Interpenetration`] when two particles overlap by more than the smaller
     /// radius, [`StepError::WallPenetration`] when a particle penetrates a wall by more than
-    /// its radius, or an error of the breakage model.
+    /// its radius, [`StepError::TooFast`] when a particle moves more than half the smallest
+    /// radius in one step, [`StepError::TimeOverflow`] when `t + dt` is not finite, or an
+    /// error of the breakage model.
     pub fn step(&mut self) -> Result<(), StepError> {
         let t_new = self.time + self.dt;
+        if !t_new.is_finite() {
+            return Err(StepError::TimeOverflow {
+                step: self.step,
+                time: self.time,
+                dt: self.dt,
+            });
+        }
         self.integrator.predict(&mut self.particles, self.dt);
         self.drive(t_new);
         self.time = t_new;
