@@ -266,7 +266,11 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
     let mut obs = Observables::<D2>::new(config)?;
     // Fig. 5: mass fraction per logarithmic mass bin from the sieve mass to the raw-grain
     // mass (upper edge nudged up by 1e-9 so that raw grains fall in the last bin).
-    let material0 = |r: f64| mill.sim.mass_of(r, 0).ok_or("the mill defines no material 0");
+    let material0 = |r: f64| {
+        mill.sim
+            .mass_of(r, 0)
+            .ok_or("the mill defines no material 0")
+    };
     let m_sieve = material0(mill.sim.breakage().sieve_radius())?;
     let m_raw = material0(desc.grain_radius.max())?;
     let mut sizes = FragmentDistribution::new(

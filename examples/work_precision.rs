@@ -1109,7 +1109,11 @@ fn write_svg(rows: &[Row], path: &std::path::Path) -> std::io::Result<()> {
 }
 
 /// The output names inside `dir`.
-const OUTPUTS: [&str; 3] = ["work_precision.csv", "work_precision.svg", "work_precision.txt"];
+const OUTPUTS: [&str; 3] = [
+    "work_precision.csv",
+    "work_precision.svg",
+    "work_precision.txt",
+];
 
 /// Creates `dir` and each output file (empty; overwritten at the end), so that an
 /// unwritable folder fails before the sweeps.

@@ -56,10 +56,38 @@ where
 // ------------------------------------------------------------------ mutations
 
 const NASTY: &[&str] = &[
-    "nan", "NaN", "-nan", "inf", "-inf", "1e309", "-1e309", "0", "-0", "-1", "1e-320",
-    "4294967296", "-4294967296", "18446744073709551616", "9.5", "0.5", "x", "", "ITEM:",
-    "ITEM: TIMESTEP", "ITEM: ATOMS", "ITEM: NUMBER OF ATOMS", "POINTS", "POINT_DATA",
-    "SCALARS", "VECTORS", "LINES", "999999999", "1e18", "t = nan", "t = ", "#",
+    "nan",
+    "NaN",
+    "-nan",
+    "inf",
+    "-inf",
+    "1e309",
+    "-1e309",
+    "0",
+    "-0",
+    "-1",
+    "1e-320",
+    "4294967296",
+    "-4294967296",
+    "18446744073709551616",
+    "9.5",
+    "0.5",
+    "x",
+    "",
+    "ITEM:",
+    "ITEM: TIMESTEP",
+    "ITEM: ATOMS",
+    "ITEM: NUMBER OF ATOMS",
+    "POINTS",
+    "POINT_DATA",
+    "SCALARS",
+    "VECTORS",
+    "LINES",
+    "999999999",
+    "1e18",
+    "t = nan",
+    "t = ",
+    "#",
 ];
 
 #[derive(Clone, Debug)]
@@ -83,11 +111,11 @@ enum Mutation {
 fn mutation() -> impl Strategy<Value = Mutation> {
     let i = any::<usize>();
     prop_oneof![
-        6 => (i.clone(), i.clone(), 0..NASTY.len()).prop_map(|(l, t, n)| Mutation::Token(l, t, n)),
-        2 => i.clone().prop_map(Mutation::Delete),
-        2 => i.clone().prop_map(Mutation::Double),
-        1 => (i.clone(), i.clone()).prop_map(|(a, b)| Mutation::Swap(a, b)),
-        2 => (i.clone(), 0..NASTY.len()).prop_map(|(l, n)| Mutation::Insert(l, n)),
+        6 => (i, i, 0..NASTY.len()).prop_map(|(l, t, n)| Mutation::Token(l, t, n)),
+        2 => i.prop_map(Mutation::Delete),
+        2 => i.prop_map(Mutation::Double),
+        1 => (i, i).prop_map(|(a, b)| Mutation::Swap(a, b)),
+        2 => (i, 0..NASTY.len()).prop_map(|(l, n)| Mutation::Insert(l, n)),
         1 => (0..1000u16).prop_map(Mutation::Truncate),
         2 => (i, 32..127u8).prop_map(|(p, c)| Mutation::Flip(p, c)),
     ]
@@ -102,8 +130,10 @@ fn mutate(text: &str, mutations: &[Mutation]) -> String {
         let n = lines.len();
         match *m {
             Mutation::Token(l, t, k) => {
-                let mut toks: Vec<String> =
-                    lines[l % n].split_whitespace().map(str::to_string).collect();
+                let mut toks: Vec<String> = lines[l % n]
+                    .split_whitespace()
+                    .map(str::to_string)
+                    .collect();
                 if toks.is_empty() {
                     toks.push(String::new());
                 }
@@ -325,7 +355,9 @@ fn vtk_files_survive_mutation() {
 // ------------------------------------------------------------------ regressions
 
 fn files(dir: &str) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz").join(dir);
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/fuzz")
+        .join(dir);
     let mut out: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().path())

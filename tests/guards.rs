@@ -86,7 +86,10 @@ fn disks_too_fast_for_the_step_stop_the_run_by_name() {
     }
     match err {
         Some(StepError::TooFast {
-            speed, displacement, limit, ..
+            speed,
+            displacement,
+            limit,
+            ..
         }) => {
             assert_eq!(speed, v);
             assert!(displacement > limit);

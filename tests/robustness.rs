@@ -126,7 +126,15 @@ struct Scene {
 
 fn scene() -> impl Strategy<Value = Scene> {
     let material = prop_oneof![12 => 0..2u16, 1 => 2..9u16];
-    let particle = (radius(), coord(), coord(), speed(), speed(), speed(), material);
+    let particle = (
+        radius(),
+        coord(),
+        coord(),
+        speed(),
+        speed(),
+        speed(),
+        material,
+    );
     let law = (
         prop_oneof![15 => Just(8.0e6), 1 => wild()],
         prop_oneof![15 => Just(800.0), 1 => wild()],
@@ -136,7 +144,10 @@ fn scene() -> impl Strategy<Value = Scene> {
     let setup = (
         prop_oneof![15 => Just(2.5), 1 => wild()],
         prop_oneof![15 => Just(1.0), 1 => wild()],
-        (prop_oneof![15 => Just(0.0), 1 => wild()], prop_oneof![15 => Just(-981.0), 1 => wild()]),
+        (
+            prop_oneof![15 => Just(0.0), 1 => wild()],
+            prop_oneof![15 => Just(-981.0), 1 => wild()],
+        ),
         prop::option::weighted(0.1, wild()),
         prop_oneof![15 => Just(50.0), 1 => wild()],
         prop::option::weighted(0.1, wild()),
@@ -144,7 +155,10 @@ fn scene() -> impl Strategy<Value = Scene> {
     );
     let walls = (
         prop::option::weighted(0.5, (coord(), coord(), coord(), coord(), speed())),
-        prop::option::weighted(0.3, (coord(), prop_oneof![3 => 2.0..5.0f64, 1 => wild()], speed())),
+        prop::option::weighted(
+            0.3,
+            (coord(), prop_oneof![3 => 2.0..5.0f64, 1 => wild()], speed()),
+        ),
         prop::option::weighted(0.3, (prop::collection::vec(0..8usize, 0..4), speed())),
         any::<bool>(),
     );
@@ -192,13 +206,14 @@ fn check_scene<I: Integrator<D2>>(s: &Scene, integrator: I) -> Result<(), TestCa
         mu: s.mu,
         ..PaperLaw::default()
     };
-    let mut b: SimulationBuilder<D2, PaperLaw, I> = Simulation::<D2, _, _>::builder(law, integrator)
-        .density(s.density)
-        .thickness(s.thickness)
-        .gravity(DVec2::new(s.gravity.0, s.gravity.1))
-        .steps_per_contact(s.steps_per_contact)
-        .allow_initial_overlap(s.allow_overlap)
-        .seed(7);
+    let mut b: SimulationBuilder<D2, PaperLaw, I> =
+        Simulation::<D2, _, _>::builder(law, integrator)
+            .density(s.density)
+            .thickness(s.thickness)
+            .gravity(DVec2::new(s.gravity.0, s.gravity.1))
+            .steps_per_contact(s.steps_per_contact)
+            .allow_initial_overlap(s.allow_overlap)
+            .seed(7);
     let (b2, _second) = b.material(3.0);
     b = b2;
     if let Some(dt) = s.dt {
@@ -255,7 +270,10 @@ fn check_scene<I: Integrator<D2>>(s: &Scene, integrator: I) -> Result<(), TestCa
     match sim.run_steps(STEP_BUDGET) {
         Ok(()) => {
             RAN.fetch_add(1, Ordering::Relaxed);
-            prop_assert!(finite_state(sim.particles()), "state not finite after Ok steps");
+            prop_assert!(
+                finite_state(sim.particles()),
+                "state not finite after Ok steps"
+            );
             prop_assert!(sim.time().is_finite());
         }
         Err(e) => prop_assert!(!e.to_string().is_empty()),
@@ -273,7 +291,10 @@ fn random_scenes_build_and_run_or_fail_by_name() {
     let total = 2600 * scale() as usize;
     eprintln!("random scenes: {built} of {total} built, {ran} ran {STEP_BUDGET} steps");
     // Not vacuous: a good share of the cases reaches the step loop.
-    assert!(5 * built >= total && 10 * ran >= total, "built {built}, ran {ran}");
+    assert!(
+        5 * built >= total && 10 * ran >= total,
+        "built {built}, ran {ran}"
+    );
 }
 
 #[test]
@@ -298,30 +319,26 @@ fn run_lengths_are_total() {
 #[test]
 fn three_d_scenes_build_and_run_or_fail_by_name() {
     let particle = (radius(), coord(), coord(), coord(), speed());
-    run_bounded(
-        "3d",
-        200,
-        prop::collection::vec(particle, 0..5),
-        |ps| {
-            let mut b = Simulation::<D3, _, _>::builder(CundallStrack::default(), VelocityVerlet::new());
-            for (r, x, y, z, v) in ps {
-                b = b.particle(
-                    ParticleSpec::new(DVec3::new(x, y, z), r).with_velocity(DVec3::new(v, 0.0, 0.0)),
-                );
-            }
-            match b.build() {
-                Ok(mut sim) => match sim.run_steps(STEP_BUDGET) {
-                    Ok(()) => {
-                        let p = sim.particles();
-                        prop_assert!((0..p.len()).all(|i| p.pos[i].is_finite()));
-                    }
-                    Err(e) => prop_assert!(!e.to_string().is_empty()),
-                },
+    run_bounded("3d", 200, prop::collection::vec(particle, 0..5), |ps| {
+        let mut b =
+            Simulation::<D3, _, _>::builder(CundallStrack::default(), VelocityVerlet::new());
+        for (r, x, y, z, v) in ps {
+            b = b.particle(
+                ParticleSpec::new(DVec3::new(x, y, z), r).with_velocity(DVec3::new(v, 0.0, 0.0)),
+            );
+        }
+        match b.build() {
+            Ok(mut sim) => match sim.run_steps(STEP_BUDGET) {
+                Ok(()) => {
+                    let p = sim.particles();
+                    prop_assert!((0..p.len()).all(|i| p.pos[i].is_finite()));
+                }
                 Err(e) => prop_assert!(!e.to_string().is_empty()),
-            }
-            Ok(())
-        },
-    );
+            },
+            Err(e) => prop_assert!(!e.to_string().is_empty()),
+        }
+        Ok(())
+    });
 }
 
 fn count() -> impl Strategy<Value = usize> {
@@ -385,7 +402,11 @@ fn ball_mills_are_built_or_refused_by_name() {
         mill,
         |(drum, rim, amount, (rmin, rmax), (speed, gravity, ramp))| {
             let mut m = BallMill::section5();
-            m.drum_radius = if drum.is_finite() && drum > 0.0 { drum.min(3.0) } else { drum };
+            m.drum_radius = if drum.is_finite() && drum > 0.0 {
+                drum.min(3.0)
+            } else {
+                drum
+            };
             m.rim_particles = rim;
             // Keep the sensible cases small (a few hundred grains at most).
             m.amount = match amount {

@@ -125,7 +125,10 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
         return Err("--threads must be at least 1".into());
     }
     if o.threads > MAX_THREADS {
-        return Err(format!("--threads {} is above the bound {MAX_THREADS}", o.threads));
+        return Err(format!(
+            "--threads {} is above the bound {MAX_THREADS}",
+            o.threads
+        ));
     }
     if o.threads > 1 && !cfg!(feature = "parallel") {
         return Err("--threads > 1 needs the `parallel` feature (--features parallel)".into());

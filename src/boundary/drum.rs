@@ -287,7 +287,7 @@ impl Lifters {
         }
         let (c, r) = self.grid_f64();
         let disks = c * r * self.count as f64;
-        if !(disks <= crate::particles::MAX_PARTICLES as f64) {
+        if disks.is_nan() || disks > crate::particles::MAX_PARTICLES as f64 {
             return Err(ConfigError::InvalidParameter {
                 name: "lifter disks",
                 value: disks,

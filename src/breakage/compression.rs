@@ -125,7 +125,8 @@ impl CompressionTest {
         let law = PaperLaw::default();
         let gap = 1e-6 * r;
         let v = 0.5 * self.speed;
-        let bottom = Plane::new(DVec2::new(0.0, -r - gap), DVec2::Y)?.with_velocity(DVec2::Y * v)?;
+        let bottom =
+            Plane::new(DVec2::new(0.0, -r - gap), DVec2::Y)?.with_velocity(DVec2::Y * v)?;
         let top = Plane::new(DVec2::new(0.0, r + gap), -DVec2::Y)?.with_velocity(-DVec2::Y * v)?;
         let specs = (0..self.n).map(|k| ParticleSpec::new(DVec2::new(3.0 * r * k as f64, 0.0), r));
         let mut sim = Simulation::<D2, _, _>::builder(law, Gear6::new())

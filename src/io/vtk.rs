@@ -407,7 +407,12 @@ fn parse_legacy(text: &str, path: &Path) -> Result<Parsed, OutputError> {
             .parse::<f64>()
             .ok()
             .filter(|t| t.is_finite())
-            .ok_or_else(|| err(tn, format!("time `t = {}` is not a finite number", t.trim())))?,
+            .ok_or_else(|| {
+                err(
+                    tn,
+                    format!("time `t = {}` is not a finite number", t.trim()),
+                )
+            })?,
     };
     let (n, ascii) = next("ASCII")?;
     if ascii.trim() != "ASCII" {
@@ -554,9 +559,7 @@ pub fn read_frame<D: Dim>(
     let path = particles.as_ref();
     let text = std::fs::read_to_string(path).map_err(|e| OutputError::io(path, e))?;
     let contact_text = match contacts {
-        Some(cpath) => {
-            Some(std::fs::read_to_string(cpath).map_err(|e| OutputError::io(cpath, e))?)
-        }
+        Some(cpath) => Some(std::fs::read_to_string(cpath).map_err(|e| OutputError::io(cpath, e))?),
         None => None,
     };
     parse_frame(
@@ -675,9 +678,10 @@ pub fn parse_frame<D: Dim>(
                 normal_force: fnorm[k],
                 tangential_force: ft.map_or(D::Vector::ZERO, |t| vec_of(&t[3 * k..3 * k + 3])),
             });
-            let c = f.contacts.last().map_or(0.0, |c| {
-                c.normal_force + c.tangential_force.component_sum()
-            });
+            let c = f
+                .contacts
+                .last()
+                .map_or(0.0, |c| c.normal_force + c.tangential_force.component_sum());
             if !c.is_finite() {
                 return Err(bad(format!("contact {k}: force is not finite")));
             }

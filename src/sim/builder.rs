@@ -309,7 +309,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
         if let Some(r) = self.min_radius_hint {
             positive("min_radius", r)?;
         }
-        if !(self.max_dt_reduction >= 1.0) {
+        if self.max_dt_reduction.is_nan() || self.max_dt_reduction < 1.0 {
             return Err(ConfigError::InvalidParameter {
                 name: "max_dt_reduction",
                 value: self.max_dt_reduction,
@@ -426,10 +426,11 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
         sim.check_damping()?;
         let (limit, bound) = sim.stability_bound();
         if builder_view.dt.is_none() {
-            let contact_dt = sim
-                .stiffest()
-                .map_or(f64::INFINITY, |t| t.contact_time / builder_view.steps_per_contact);
-            if contact_dt.is_finite() && !(limit * builder_view.max_dt_reduction >= contact_dt) {
+            let contact_dt = sim.stiffest().map_or(f64::INFINITY, |t| {
+                t.contact_time / builder_view.steps_per_contact
+            });
+            let reach = limit * builder_view.max_dt_reduction;
+            if contact_dt.is_finite() && (reach.is_nan() || reach < contact_dt) {
                 return Err(ConfigError::TimeStepCollapsed {
                     dt: limit,
                     contact_dt,
@@ -473,10 +474,12 @@ pub(crate) fn check_mass<D: Dim>(radius: f64, mass: f64) -> Result<(), &'static 
 /// an infinite extent).
 fn check_extent<D: Dim>(specs: &[ParticleSpec<D>]) -> Result<(), ConfigError> {
     for k in 0..D::N {
-        let (lo, hi) = specs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-            let c = s.position.component(k);
-            (lo.min(c), hi.max(c))
-        });
+        let (lo, hi) = specs
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                let c = s.position.component(k);
+                (lo.min(c), hi.max(c))
+            });
         let extent = hi - lo;
         if specs.len() > 1 && !extent.is_finite() {
             return Err(ConfigError::InvalidParameter {

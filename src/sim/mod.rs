@@ -531,7 +531,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
             return Err(bad("a duration >= 0"));
         }
         let n = (duration / self.dt).ceil();
-        if !(n <= MAX_RUN_STEPS as f64) {
+        if n.is_nan() || n > MAX_RUN_STEPS as f64 {
             return Err(bad("at most 2^53 steps (see Simulation::run_for)"));
         }
         self.run_steps(n as u64)
@@ -1097,9 +1097,7 @@ impl Bound {
             Self::Spring => "integrator stability on the stiffest contact",
             Self::GammaN => "integrator stability of the normal dashpot (gamma_n)",
             Self::GammaT => "integrator stability of the tangential dashpot (gamma_t)",
-            Self::Boundary => {
-                "boundary speed: at most a tenth of the smallest radius per step"
-            }
+            Self::Boundary => "boundary speed: at most a tenth of the smallest radius per step",
         }
     }
     /// The cause of [`ConfigError::TimeStepCollapsed`].

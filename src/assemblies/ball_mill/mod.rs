@@ -445,7 +445,7 @@ impl BallMill {
             // Upper bound of the grains the fill can take (all of the smallest radius).
             let r = self.grain_radius.min();
             let most = f * free_area / (PI * r * r);
-            if !(most <= crate::particles::MAX_PARTICLES as f64) {
+            if most.is_nan() || most > crate::particles::MAX_PARTICLES as f64 {
                 return Err(ConfigError::TooMany {
                     what: "grain count",
                     count: most as usize,
