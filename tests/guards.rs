@@ -226,6 +226,19 @@ fn counts_and_sizes_are_bounded_by_name() {
     assert_eq!(name_of(mill.build().map(|_| ())), "rim count");
 }
 
+#[test]
+fn analysis_grids_are_bounded_by_name() {
+    use grist::analysis::Grid;
+    assert_eq!(
+        name_of(Grid::new([0.0, 0.0], [1.0, 1.0], usize::MAX, 2)),
+        "grid cells"
+    );
+    assert_eq!(
+        name_of(Grid::new([-f64::MAX, 0.0], [f64::MAX, 1.0], 10, 10)),
+        "grid extent"
+    );
+}
+
 // ------------------------------------------------------------------ 8. readers
 
 const HEADER: &str = "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n-5 5\n-5 5\n-0.5 0.5\nITEM: ATOMS id type radius x y z\n";

@@ -30,11 +30,16 @@ pub struct Grid {
     pub ny: usize,
 }
 
+/// The most cells a [`Grid`] may have (1e8).
+pub const MAX_GRID_CELLS: usize = 100_000_000;
+
 impl Grid {
     /// A grid from its lower-left corner `lo`, upper-right corner `hi` and cell counts.
     ///
     /// # Errors
-    /// [`ConfigError::InvalidParameter`] for non-finite corners, `hi <= lo` or zero counts.
+    /// [`ConfigError::InvalidParameter`] for non-finite corners, `hi <= lo`, an infinite
+    /// extent `hi - lo` or zero counts; [`ConfigError::TooMany`] for more than
+    /// [`MAX_GRID_CELLS`] cells.
     pub fn new(lo: [f64; 2], hi: [f64; 2], nx: usize, ny: usize) -> Result<Self, ConfigError> {
         for k in 0..2 {
             if !(lo[k].is_finite() && hi[k].is_finite() && hi[k] > lo[k]) {
@@ -56,6 +61,24 @@ impl Grid {
                 value: nx.min(ny) as f64,
                 expected: "at least one cell along each axis",
             });
+        }
+        // Bounded before anything is allocated (`nx * ny` overflowed for huge counts).
+        let cells = nx as f64 * ny as f64;
+        if cells > MAX_GRID_CELLS as f64 {
+            return Err(ConfigError::TooMany {
+                what: "grid cells",
+                count: nx.saturating_mul(ny),
+                limit: MAX_GRID_CELLS,
+            });
+        }
+        for k in 0..2 {
+            if !(hi[k] - lo[k]).is_finite() {
+                return Err(ConfigError::InvalidParameter {
+                    name: "grid extent",
+                    value: hi[k] - lo[k],
+                    expected: "corners whose difference is finite",
+                });
+            }
         }
         Ok(Self {
             origin: lo,

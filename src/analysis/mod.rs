@@ -28,7 +28,7 @@ pub mod pressure;
 pub mod stats;
 
 pub use chains::{ChainFinder, ChainParams, ChainTopology, ForceChains};
-pub use fields::{Grid, GridField, PressureFields};
+pub use fields::{Grid, GridField, PressureFields, MAX_GRID_CELLS};
 pub use fragments::{
     normalise_to_max, Bins, FractureLog, FragmentDistribution, RateEstimate, SizeMeasure,
 };
