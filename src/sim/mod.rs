@@ -624,14 +624,14 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 for ((row, (x, r)), v) in rows.zip(p.pos[..n].iter().zip(reference)).zip(vel) {
                     reset(row);
                     moved |= (*x - *r).length_squared() > limit;
-                    v2max = v2max.max(v.length_squared());
+                    v2max = max_plain(v2max, v.length_squared());
                 }
                 moved
             }
             None => {
                 for (row, v) in rows.zip(vel) {
                     reset(row);
-                    v2max = v2max.max(v.length_squared());
+                    v2max = max_plain(v2max, v.length_squared());
                 }
                 true
             }
@@ -1108,6 +1108,19 @@ impl Bound {
             Self::GammaT => "gamma_t",
             Self::Boundary => "boundary speed",
         }
+    }
+}
+
+/// `a.max(b)` without `f64::max`'s NaN handling (one `maxsd`; a NaN `b` is skipped, and
+/// the non-finite check of the step catches NaN velocities anyway). Measured with
+/// cachegrind on the drum scene: `f64::max` in the force-reset pass cost 3.6 % of all
+/// instructions.
+#[inline(always)]
+fn max_plain(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
     }
 }
 
