@@ -57,6 +57,16 @@ struct Options {
     lammps_data: Option<String>,
 }
 
+/// `v` when at most `max`, else the error naming the option and the bound (checked before
+/// the value is cast, so that `--n 1e30` is reported as 1e30).
+fn bounded(name: &str, v: f64, max: f64) -> Result<f64, String> {
+    if v > max {
+        Err(format!("option {name}: {v:e} is above the bound {max:e}"))
+    } else {
+        Ok(v)
+    }
+}
+
 fn parse(args: &[String]) -> Result<Option<Options>, String> {
     let mut o = Options {
         scene: "drum".into(),
@@ -88,9 +98,9 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
                     return Err(format!("--scene must be box or drum, not `{}`", o.scene));
                 }
             }
-            "--n" => o.n = num(a, value(a)?)? as usize,
-            "--steps" => o.steps = Some(num(a, value(a)?)? as u64),
-            "--warm" => o.warm = num(a, value(a)?)? as u64,
+            "--n" => o.n = bounded(a, num(a, value(a)?)?, MAX_N as f64)? as usize,
+            "--steps" => o.steps = Some(bounded(a, num(a, value(a)?)?, MAX_STEPS as f64)? as u64),
+            "--warm" => o.warm = bounded(a, num(a, value(a)?)?, MAX_STEPS as f64)? as u64,
             "--integrator" => {
                 o.integrator = value(a)?;
                 if !["verlet", "gear6", "euler"].contains(&o.integrator.as_str()) {
@@ -100,7 +110,9 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
                     ));
                 }
             }
-            "--threads" => o.threads = num(a, value(a)?)? as usize,
+            "--threads" => {
+                o.threads = bounded(a, num(a, value(a)?)?, MAX_THREADS as f64)? as usize;
+            }
             "--lammps-data" => o.lammps_data = Some(value(a)?),
             other => return Err(format!("unknown option `{other}` (see --help)")),
         }
