@@ -6,7 +6,9 @@
 //! 2. **drive**: driven groups are placed by their motion law at `t + dt`;
 //! 3. **broad phase**: the Verlet list is rebuilt if some particle moved more than half the
 //!    skin (or the scene was edited); the serial loop tests the displacements in the same
-//!    pass that resets the forces to gravity;
+//!    pass that resets the forces to gravity, and that pass also finds the largest speed
+//!    for the step guard ([`StepError::TooFast`]: no particle may move more than half the
+//!    smallest radius per step; about 2.9 % more instructions, `docs/reliability.md`);
 //! 4. **forces**: gravity, then for every listed pair the narrow phase (overlap, normal,
 //!    slip), the contact law and the breakage model's force hook, applied as action and
 //!    reaction with torques on both partners; then analytic walls;
