@@ -65,6 +65,11 @@ fn main() {
         }
         Command::Run(o) => o,
     };
+    // An unwritable output folder fails now, not after the mill was built and run.
+    if let Err(e) = probe_output(&opts.out) {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
     let result = match opts.integrator {
         IntegratorChoice::Gear6 => with_breakage(&opts, Gear6::new()),
         IntegratorChoice::Verlet => with_breakage(&opts, VelocityVerlet::new()),
@@ -77,6 +82,15 @@ fn main() {
             std::process::exit(1);
         }
     }
+}
+
+/// Creates `dir` and a probe file in it (removed again): fails early on an unwritable folder.
+fn probe_output(dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let probe = dir.join(".write_probe");
+    std::fs::File::create(&probe).map_err(|e| format!("cannot write {}: {e}", probe.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
 }
 
 /// What the run loop needs to know about a breakage model.
@@ -252,8 +266,13 @@ fn drive<I: Integrator<D2>, B: BreakageReport>(
     let mut obs = Observables::<D2>::new(config)?;
     // Fig. 5: mass fraction per logarithmic mass bin from the sieve mass to the raw-grain
     // mass (upper edge nudged up by 1e-9 so that raw grains fall in the last bin).
-    let m_sieve = mill.sim.mass_of(mill.sim.breakage().sieve_radius(), 0);
-    let m_raw = mill.sim.mass_of(desc.grain_radius.max(), 0);
+    let material0 = |r: f64| {
+        mill.sim
+            .mass_of(r, 0)
+            .ok_or("the mill defines no material 0")
+    };
+    let m_sieve = material0(mill.sim.breakage().sieve_radius())?;
+    let m_raw = material0(desc.grain_radius.max())?;
     let mut sizes = FragmentDistribution::new(
         Bins::log(m_sieve, m_raw * (1.0 + 1e-9), 12)?,
         SizeMeasure::Mass,

@@ -26,11 +26,13 @@ USAGE: cargo run --release --example throughput -- [OPTIONS]
 
 OPTIONS:
   --scene box|drum       box: bed in a box of plane walls; drum: the LAMMPS drum (default drum)
-  --n N                  number of mobile disks (default 1000)
-  --steps S              timed steps (default 1e8 / N, at least 1000)
-  --warm W               untimed warm-up steps at the production dt (default 2000)
+  --n N                  number of mobile disks (default 1000; 2 to 1e7)
+  --steps S              timed steps (default 1e8 / N, at least 1000; at most 1e12)
+  --warm W               untimed warm-up steps at the production dt (default 2000; at
+                         most 1e12)
   --integrator NAME      verlet | gear6 | euler (default verlet)
-  --threads T            worker threads (> 1 needs the `parallel` feature; default 1)
+  --threads T            worker threads (> 1 needs the `parallel` feature; default 1; at
+                         most 1024)
   --lammps-data FILE     drum only: start from a LAMMPS write_data file (in.drum_prep)
                          instead of settling in grist
   --touch                wrap the law in TouchResolved (touch and release resolved)
@@ -38,6 +40,13 @@ OPTIONS:
 
 OUTPUT: one JSON line with n, steps, seconds, particle_steps_per_s, contacts_per_particle,
 bytes_per_particle, integrator, threads (and scene details).";
+
+/// Largest `--n` accepted.
+const MAX_N: usize = 10_000_000;
+/// Largest `--steps` / `--warm` accepted.
+const MAX_STEPS: u64 = 1_000_000_000_000;
+/// Largest `--threads` accepted.
+const MAX_THREADS: usize = 1024;
 
 #[derive(Clone, Debug)]
 struct Options {
@@ -49,6 +58,16 @@ struct Options {
     threads: usize,
     lammps_data: Option<String>,
     touch: bool,
+}
+
+/// `v` when at most `max`, else the error naming the option and the bound (checked before
+/// the value is cast, so that `--n 1e30` is reported as 1e30).
+fn bounded(name: &str, v: f64, max: f64) -> Result<f64, String> {
+    if v > max {
+        Err(format!("option {name}: {v:e} is above the bound {max:e}"))
+    } else {
+        Ok(v)
+    }
 }
 
 fn parse(args: &[String]) -> Result<Option<Options>, String> {
@@ -84,9 +103,9 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
                     return Err(format!("--scene must be box or drum, not `{}`", o.scene));
                 }
             }
-            "--n" => o.n = num(a, value(a)?)? as usize,
-            "--steps" => o.steps = Some(num(a, value(a)?)? as u64),
-            "--warm" => o.warm = num(a, value(a)?)? as u64,
+            "--n" => o.n = bounded(a, num(a, value(a)?)?, MAX_N as f64)? as usize,
+            "--steps" => o.steps = Some(bounded(a, num(a, value(a)?)?, MAX_STEPS as f64)? as u64),
+            "--warm" => o.warm = bounded(a, num(a, value(a)?)?, MAX_STEPS as f64)? as u64,
             "--integrator" => {
                 o.integrator = value(a)?;
                 if !["verlet", "gear6", "euler"].contains(&o.integrator.as_str()) {
@@ -96,7 +115,9 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
                     ));
                 }
             }
-            "--threads" => o.threads = num(a, value(a)?)? as usize,
+            "--threads" => {
+                o.threads = bounded(a, num(a, value(a)?)?, MAX_THREADS as f64)? as usize;
+            }
             "--lammps-data" => o.lammps_data = Some(value(a)?),
             other => return Err(format!("unknown option `{other}` (see --help)")),
         }
@@ -104,8 +125,27 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
     if o.n < 2 {
         return Err("--n must be at least 2".into());
     }
+    // Bounds checked before anything is allocated or run: `--n 1e30` used to run out of
+    // memory after a long silence, `--steps 1e30` to saturate to a run that never ends.
+    if o.n > MAX_N {
+        return Err(format!(
+            "--n {} is above the bound {MAX_N} (about 3 GB of particle and pair storage)",
+            o.n
+        ));
+    }
+    for (name, v) in [("--steps", o.steps.unwrap_or(0)), ("--warm", o.warm)] {
+        if v > MAX_STEPS {
+            return Err(format!("{name} {v} is above the bound {MAX_STEPS}"));
+        }
+    }
     if o.threads == 0 {
         return Err("--threads must be at least 1".into());
+    }
+    if o.threads > MAX_THREADS {
+        return Err(format!(
+            "--threads {} is above the bound {MAX_THREADS}",
+            o.threads
+        ));
     }
     if o.threads > 1 && !cfg!(feature = "parallel") {
         return Err("--threads > 1 needs the `parallel` feature (--features parallel)".into());
