@@ -51,6 +51,10 @@ pub fn load(data: &Path, specs: &[TaskSpec]) -> Res<(Vec<Done>, Vec<String>)> {
                     missing.push(format!("{} (stale: another runner version)", s.key()));
                     continue;
                 }
+                if crate::task::time_step(s).ok() != Some(result.dt) {
+                    missing.push(format!("{} (stale: run at another time step)", s.key()));
+                    continue;
+                }
                 let timing = std::fs::read_to_string(dir.join("timing.json"))
                     .ok()
                     .and_then(|t| serde_json::from_str(&t).ok());

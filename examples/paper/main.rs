@@ -36,7 +36,7 @@ Commands:
   STUDY                run the study's unfinished tasks, then draw its figures (default)
   plan STUDY           list the tasks: index, key, status (done; running, in another
                        process now; started, then killed; stale, done by another
-                       runner version; todo)
+                       runner version or at another time step; todo)
   run STUDY            run the unfinished tasks, do not draw
   run-task STUDY       run one task: --index I (a Slurm array index)
   collect STUDY        draw the figures and tables from the finished tasks
@@ -207,13 +207,20 @@ fn main() {
 }
 
 /// Whether the task's folder holds a finished result of this very spec (same parameters and
-/// [`study::TASK_VERSION`]).
+/// [`study::TASK_VERSION`]) at the time step the current code gives its mill (a change of
+/// the library's time-step bound changes every trajectory).
 fn finished(data: &Path, t: &TaskSpec) -> bool {
-    std::fs::read_to_string(data.join(t.key()).join("result.json"))
+    let Some(v) = std::fs::read_to_string(data.join(t.key()).join("result.json"))
         .ok()
         .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
-        .and_then(|v| serde_json::from_value::<TaskSpec>(v["spec"].clone()).ok())
-        .is_some_and(|s| s == *t)
+    else {
+        return false;
+    };
+    let same_spec = serde_json::from_value::<TaskSpec>(v["spec"].clone()).is_ok_and(|s| s == *t);
+    same_spec
+        && v["dt"]
+            .as_f64()
+            .is_some_and(|dt| task::time_step(t).is_ok_and(|now| now == dt))
 }
 
 fn status(data: &Path, t: &TaskSpec) -> &'static str {

@@ -196,6 +196,19 @@ impl Book for WeibullBreakage<D2> {
     }
 }
 
+/// The time step the current code gives the task's mill (s): a finished task whose
+/// recorded step differs ran under another time-step bound and is stale.
+pub fn time_step(spec: &TaskSpec) -> Res<f64> {
+    let (desc, breakage) = mill_variant(&spec.mill)?;
+    let desc = desc.with_speed_fraction(spec.speed).with_seed(spec.seed);
+    Ok(if breakage {
+        let model = desc.paper_breakage()?.with_rule(spec.decision_rule());
+        desc.build_with(Gear6::new(), model)?.sim.dt()
+    } else {
+        desc.build_with(Gear6::new(), NoBreakage)?.sim.dt()
+    })
+}
+
 /// Runs a task and writes its folder. `progress` gets `(simulated time, planned time,
 /// phase)` every few seconds.
 pub fn run(spec: &TaskSpec, dir: &Path, mut progress: impl FnMut(f64, f64, &str)) -> Res<()> {
