@@ -51,11 +51,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let write = clock.elapsed().as_secs_f64() / f64::from(reps);
 
-    let (law, integrator, breakage) = (
-        *sim.law(),
-        sim.integrator().clone(),
-        sim.breakage().clone(),
-    );
+    let (law, integrator, breakage) =
+        (*sim.law(), sim.integrator().clone(), sim.breakage().clone());
     let clock = Instant::now();
     for _ in 0..reps {
         let loaded = Simulation::load_checkpoint(

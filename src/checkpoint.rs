@@ -89,7 +89,8 @@
 
 use crate::boundary::{Cylinder, DrivenGroup, Plane, WallShape};
 use crate::breakage::{
-    Breakage, FeedRecipe, Fragmenter, NoBreakage, TwinTransient, Weibull, WeibullBreakage,
+    Breakage, DecisionRule, FeedRecipe, Fragmenter, NoBreakage, TwinTransient, Weibull,
+    WeibullBreakage,
 };
 use crate::contact::{
     ContactLaw, CundallStrack, Hertz, HertzDisk, HertzMindlin, LeverArm, PaperLaw, TouchResolved,
@@ -293,8 +294,15 @@ impl<D: Dim, F> CheckpointPart for WeibullBreakage<D, F>
 where
     F: Fragmenter + PartialEq + Serialize + DeserializeOwned,
 {
-    /// Strength, fragmenter, twin transient, sieve radius and feed recipe.
-    type Params = (Weibull, F, TwinTransient, f64, Option<FeedRecipe<D>>);
+    /// Strength, fragmenter, twin transient, sieve radius, feed recipe and decision rule.
+    type Params = (
+        Weibull,
+        F,
+        TwinTransient,
+        f64,
+        Option<FeedRecipe<D>>,
+        DecisionRule,
+    );
     fn params(&self) -> Self::Params {
         (
             *self.strength(),
@@ -302,6 +310,7 @@ where
             *self.twin(),
             self.sieve_radius(),
             self.feed().copied(),
+            self.rule(),
         )
     }
     fn check_restored(&self, _particles: usize, materials: usize) -> Result<(), &'static str> {

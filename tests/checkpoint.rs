@@ -889,3 +889,44 @@ fn resumed_run_is_bit_identical_for_any_thread_count() {
         assert!(resumed.checkpoint_bytes().unwrap() == straight.checkpoint_bytes().unwrap());
     }
 }
+
+/// Reading (a) of the fracture rule keeps per-particle peaks in the model: they are saved,
+/// and the resumed run breaks the same grains at the same steps.
+#[test]
+fn per_particle_rule_resumes_bit_for_bit() {
+    use grist::breakage::DecisionRule;
+    let build = || {
+        scene(PaperLaw::default(), Gear6::new(), 60.0)
+            .breakage(breakage().with_rule(DecisionRule::PerParticleMax))
+            .build()
+            .unwrap()
+    };
+    let t = first_step(build(), 300, |s| s.breakage().log().totals().fractures > 0);
+    let (straight, at_save) = resume("paper law / gear6 / per-particle rule", build, t);
+    assert!(at_save.breakage().log().totals().fractures > 0);
+    assert_eq!(at_save.breakage().rule(), DecisionRule::PerParticleMax);
+    let resumed = {
+        let mut s = at_save;
+        s.run_steps(t).unwrap();
+        s
+    };
+    assert!(straight.breakage().log().totals().fractures > 0);
+    assert_eq!(
+        straight.breakage().log().events(),
+        resumed.breakage().log().events()
+    );
+    // A file of the per-contact model is refused by the per-particle one.
+    let mut plain = scene(PaperLaw::default(), Gear6::new(), 60.0)
+        .breakage(breakage())
+        .build()
+        .unwrap();
+    plain.run_steps(10).unwrap();
+    let bytes = plain.checkpoint_bytes().unwrap();
+    assert!(Simulation::<D2, _, _, _>::load_checkpoint(
+        &mut bytes.as_slice(),
+        PaperLaw::default(),
+        Gear6::new(),
+        breakage().with_rule(DecisionRule::PerParticleMax)
+    )
+    .is_err());
+}

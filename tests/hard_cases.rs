@@ -69,6 +69,7 @@ fn spring_mode_growth<I: Integrator<D2>>(integ: I, gamma_n: f64, omega_h: f64) -
         .wall(Plane::new(DVec2::new(0.0, top), -DVec2::Y).unwrap())
         .wall(Plane::new(DVec2::new(0.0, top), -DVec2::Y).unwrap())
         .particle(ParticleSpec::new(DVec2::new(0.0, R - pre + 1e-5), R))
+        .allow_initial_overlap(true) // resting in the wall on purpose
         .build()
         .unwrap();
     let (mut first, mut last) = (0.0f64, 0.0f64);
@@ -165,6 +166,7 @@ fn slip_mode_growth<I: Integrator<D2>>(integ: I, h_rate: f64) -> f64 {
             .gravity(DVec2::new(0.0, -G))
             .wall(Plane::new(DVec2::ZERO, DVec2::Y).unwrap())
             .particle(ParticleSpec::new(DVec2::new(0.0, R - xi), R).with_velocity(DVec2::X * 1e-3))
+            .allow_initial_overlap(true) // resting in the wall on purpose
             .build()
             .unwrap();
     let slip = |s: &Simulation<D2, Unchecked<PaperLaw>, I>| {
@@ -247,7 +249,9 @@ fn builder_refuses_dt_beyond_the_limit() {
 /// silently: the amplitude explodes within a few steps and the run stops with a named
 /// error once the disk penetrates a wall by more than its radius
 /// (`StepError::WallPenetration`, a guard added for this case; before it, the disk rattled
-/// between the walls at some 500 cm/s for ever, from rest, without any error).
+/// between the walls at some 500 cm/s for ever, from rest, without any error). Since
+/// issue 10 the step guard usually names it first (`StepError::TooFast`: 0.076 cm per step
+/// at 616 cm/s, more than half the radius, at step 7).
 #[test]
 fn run_beyond_the_limit_stops_with_a_named_error() {
     let m = disk_mass(R);
@@ -261,13 +265,16 @@ fn run_beyond_the_limit_stops_with_a_named_error() {
             .wall(Plane::new(DVec2::new(0.0, top), -DVec2::Y).unwrap())
             .wall(Plane::new(DVec2::new(0.0, top), -DVec2::Y).unwrap())
             .particle(ParticleSpec::new(DVec2::new(0.0, R - 0.004 + 1e-5), R))
+            .allow_initial_overlap(true) // resting in the wall on purpose
             .build()
             .unwrap();
     let err = sim.run_steps(100_000).unwrap_err();
     assert!(
         matches!(
             err,
-            StepError::WallPenetration { particle, .. } | StepError::NonFinite { particle, .. }
+            StepError::WallPenetration { particle, .. }
+                | StepError::NonFinite { particle, .. }
+                | StepError::TooFast { particle, .. }
                 if particle == ParticleId(0)
         ),
         "{err}"
@@ -596,6 +603,7 @@ fn incline<L: ContactLaw<D2>>(law: L, tan_theta: f64) -> (f64, f64, f64) {
         .gravity(DVec2::new(G * theta.sin(), -G * theta.cos()))
         .wall(Plane::new(DVec2::ZERO, DVec2::Y).unwrap())
         .particle(ParticleSpec::new(DVec2::new(0.0, R - xi), R))
+        .allow_initial_overlap(true) // resting in the wall on purpose
         .build()
         .unwrap();
     sim.run_for(0.01).unwrap();
@@ -683,8 +691,12 @@ fn impact_energy_gain<L: ContactLaw<D2>, I: Integrator<D2>>(
 ) -> f64 {
     let a = angle_deg.to_radians();
     let v = DVec2::new(10.0 * a.sin(), -10.0 * a.cos());
+    // `min_radius(R)`: the time step is that of a pair of such disks (m_eff = m / 2), as
+    // these bounds were measured; a lone disk alone would get its wall contact's (sqrt 2
+    // longer) since issue 13.
     let mut sim = Simulation::<D2, _, _>::builder(law, integ)
         .steps_per_contact(steps_per_contact)
+        .min_radius(R)
         .wall(Plane::new(DVec2::ZERO, DVec2::Y).unwrap())
         .particle(ParticleSpec::new(DVec2::new(0.0, R + 1e-4), R).with_velocity(v))
         .build()

@@ -23,6 +23,7 @@
 //! described in `docs/breakage.md`.
 
 pub mod compression;
+pub mod decision;
 pub mod events;
 pub mod fragment;
 pub mod milling;
@@ -31,6 +32,7 @@ pub mod stats;
 pub mod twin;
 pub mod weibull;
 
+pub use decision::DecisionRule;
 pub use events::{
     Balance, BreakageEvent, EventLog, Fracture, Fragment, Insertion, Removal, RemovalReason, Totals,
 };
@@ -76,6 +78,17 @@ pub trait Breakage<D: Dim>: Sized + Send + Sync + std::fmt::Debug {
     #[inline]
     fn min_radius(&self) -> Option<f64> {
         None
+    }
+
+    /// Checks the model against the scene at [`SimulationBuilder::build`](crate::SimulationBuilder::build)
+    /// time: `materials` is the number of materials the scene defines (a model that
+    /// inserts particles of a material must find it there).
+    ///
+    /// # Errors
+    /// A [`ConfigError`](crate::ConfigError) naming the parameter.
+    #[inline]
+    fn validate_scene(&self, _materials: usize) -> Result<(), crate::ConfigError> {
+        Ok(())
     }
 
     /// Runs after every step; may edit the scene.

@@ -27,6 +27,9 @@
 //!   `[0.05, 0.11] cm`) and fill it to 40 %: about 940 grains. (Read with `M = 4 cm`, the
 //!   Fig. 4 speeds 0.5, 1.0, 1.25, 2.5 Hz as rotations per second are 0.2, 0.4, 0.5, 1.0
 //!   `n_c`, consistent with the centrifuging described at 2.5 Hz.)
+//! - [`BallMill::section4_paper`], the same mill scaled to a 10 cm drum: the reading of the
+//!   unstated section-4 drum under which the paper's section-4 statements hold (the paper
+//!   study of `examples/paper` uses it; docs/paper-reproduction.md has the evidence).
 //! - [`BallMill::section5`], the force-chain mill of section 5: `M = 4 cm`, `N = 800` grains,
 //!   radii uniform in `[0.05, 0.11] cm` (filling degree about 34 %), no breakage.
 //!
@@ -230,6 +233,9 @@ pub struct BallMill {
     /// Strength of the grains for [`Self::paper_breakage`]: the normal force (force units)
     /// at which a grain of radius 0.1 fails with probability `1 - 1/e` (Eq. 15, `z = 2`).
     pub fracture_force: f64,
+    /// Sieve radius of [`Self::paper_breakage`] (length): fragments below it are removed as
+    /// dust (the paper gives no value; default [`DEFAULT_SIEVE_RADIUS_CGS`], 0.02 cm).
+    pub sieve_radius: f64,
     /// Seed of every random choice (rim radii, grain sizes and places, the simulation's
     /// generator).
     pub seed: u64,
@@ -266,8 +272,27 @@ impl BallMill {
             backstop: true,
             min_radius: None,
             fracture_force: DEFAULT_FRACTURE_FORCE,
+            sieve_radius: DEFAULT_SIEVE_RADIUS_CGS,
             seed: 1,
         }
+    }
+    /// The section-4 mill as the paper study reads it (`examples/paper`,
+    /// docs/paper-reproduction.md): [`Self::section4`] scaled to a 10 cm drum
+    /// ([`Self::scaled`] by 2.5: grains 0.125-0.275 cm, about 930 of them at 40 % fill, sieve
+    /// 0.05 cm, strength scaled with the grains' weight). Under this radius the paper's
+    /// section-4 speeds 0.5, 1.0, 1.25, 2.5 Hz (rotations per second) are 0.32, 0.63, 0.79,
+    /// 1.59 `n_c`, the reading under which its section-4 statements hold in the sensitivity
+    /// study.
+    ///
+    /// ```
+    /// use grist::assemblies::ball_mill::BallMill;
+    /// let m = BallMill::section4_paper();
+    /// assert_eq!(m.drum_radius, 10.0);
+    /// assert!((1.0 / m.critical_speed() - 0.634).abs() < 1e-3); // 1 Hz in n_c
+    /// ```
+    #[must_use]
+    pub fn section4_paper() -> Self {
+        Self::section4().scaled(2.5)
     }
     /// The section-5 force-chain mill: `M = 4 cm`, 800 grains with radii uniform in
     /// `[0.05, 0.11] cm`.
@@ -308,6 +333,52 @@ impl BallMill {
         self.min_radius = Some(r);
         self
     }
+    /// Sets [`Self::sieve_radius`] (length).
+    #[must_use]
+    pub fn with_sieve_radius(mut self, r: f64) -> Self {
+        self.sieve_radius = r;
+        self
+    }
+    /// Sets the grain density (mass / length^3).
+    #[must_use]
+    pub fn with_density(mut self, rho: f64) -> Self {
+        self.density = rho;
+        self
+    }
+
+    /// The same mill with every length multiplied by `lambda` (drum, rim, lifters, grains,
+    /// sieve, thickness kept) and the strength scaled so that a grain of the scaled size
+    /// fails at the scaled weight-level forces: forces on grains of the same density scale
+    /// with their weight, `lambda^2` in 2D, and the characteristic force of Eq. 15 grows
+    /// like `R^(3/4)`, so [`Self::fracture_force`] (quoted at `R = 0.1`) is multiplied by
+    /// `lambda^2 / lambda^(3/4)`. Speeds stay fractions of the (scaled) critical speed: the
+    /// flow is Froude-similar. Contact stiffness and damping are not scaled (the paper's
+    /// constants), so overlaps relative to the radius grow by `lambda`.
+    ///
+    /// ```
+    /// use grist::assemblies::ball_mill::BallMill;
+    /// let big = BallMill::section4().scaled(2.5);
+    /// assert_eq!(big.drum_radius, 10.0);
+    /// assert!((big.critical_speed() - BallMill::section4().critical_speed() / 2.5f64.sqrt()).abs() < 1e-12);
+    /// ```
+    #[must_use]
+    pub fn scaled(mut self, lambda: f64) -> Self {
+        self.drum_radius *= lambda;
+        self.lifters.height *= lambda;
+        self.lifters.width *= lambda;
+        self.lifters.particle_radius = self.lifters.particle_radius.map(|r| r * lambda);
+        self.grain_radius = match self.grain_radius {
+            RadiusDistribution::Constant(r) => RadiusDistribution::Constant(r * lambda),
+            RadiusDistribution::Uniform { min, max } => RadiusDistribution::Uniform {
+                min: min * lambda,
+                max: max * lambda,
+            },
+        };
+        self.min_radius = self.min_radius.map(|r| r * lambda);
+        self.sieve_radius *= lambda;
+        self.fracture_force *= lambda.powi(2) / lambda.powf(0.75);
+        self
+    }
 
     /// Critical speed `n_c = sqrt(g / M) / (2 pi)` (rotations / time).
     #[must_use]
@@ -339,6 +410,10 @@ impl BallMill {
             });
         }
         self.grain_radius.validate()?;
+        crate::particles::check_count("rim count", self.rim_particles)?;
+        if let GrainAmount::Count(n) = self.amount {
+            crate::particles::check_count("grain count", n)?;
+        }
         if let GrainAmount::Fill(f) = self.amount {
             if !(f > 0.0 && f <= 0.6) {
                 return Err(ConfigError::InvalidParameter {
@@ -352,13 +427,14 @@ impl BallMill {
             positive("min_radius", r)?;
         }
         positive("fracture_force", self.fracture_force)?;
+        positive("sieve_radius", self.sieve_radius)?;
         Ok(())
     }
 
     /// The paper's breakage model for this mill, in continuous operation (section 3.2):
     /// [`WeibullBreakage::paper_cgs`] (Eq. 15, Rosin-Rammler fragments, twin transient) with
-    /// the strength [`Self::fracture_force`], the sieve at [`DEFAULT_SIEVE_RADIUS_CGS`]
-    /// (0.02 cm) and a feed that inserts a raw grain of the largest grain radius at a free
+    /// the strength [`Self::fracture_force`], the sieve at [`Self::sieve_radius`]
+    /// (default 0.02 cm) and a feed that inserts a raw grain of the largest grain radius at a free
     /// place of the drum's inner disk (inside the lifters) whenever the sieved dust outweighs
     /// it. The scene's time step then follows the sieve radius (the stiffest fragment
     /// contacts).
@@ -389,7 +465,7 @@ impl BallMill {
         let strength = Weibull::from_characteristic_force::<D2>(0.1, self.fracture_force, 2.0)?;
         WeibullBreakage::<D2>::paper_cgs()
             .with_strength(strength)?
-            .with_milling(DEFAULT_SIEVE_RADIUS_CGS, feed)
+            .with_milling(self.sieve_radius, feed)
     }
 
     /// Builds the mill with the paper's integrator ([`Gear6`]) and no breakage.
@@ -437,6 +513,18 @@ impl BallMill {
             .sum();
         let free_area = PI * inner_radius * inner_radius - lifter_area;
         let mut rng = rand_pcg::Pcg64::seed_from_u64(self.seed ^ 0x9e37_79b9_7f4a_7c15);
+        if let GrainAmount::Fill(f) = self.amount {
+            // Upper bound of the grains the fill can take (all of the smallest radius).
+            let r = self.grain_radius.min();
+            let most = f * free_area / (PI * r * r);
+            if most.is_nan() || most > crate::particles::MAX_PARTICLES as f64 {
+                return Err(ConfigError::TooMany {
+                    what: "grain count",
+                    count: most as usize,
+                    limit: crate::particles::MAX_PARTICLES,
+                });
+            }
+        }
         let radii = self.draw_radii(free_area, &mut rng);
         let grain_area: f64 = radii.iter().map(|r| PI * r * r).sum();
         if radii.is_empty() {
