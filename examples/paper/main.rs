@@ -327,6 +327,10 @@ fn run_all(opts: &Opts, tasks: &[TaskSpec]) -> task::Res<String> {
     loop {
         while running.len() < opts.jobs {
             let Some(i) = queue.next() else { break };
+            // Another run of the same study may have taken or finished it meanwhile.
+            if matches!(status(&opts.data, &tasks[i]), "done" | "running") {
+                continue;
+            }
             let dir = opts.data.join(tasks[i].key());
             std::fs::create_dir_all(&dir)?;
             let log = std::fs::File::create(dir.join("log.txt"))?;
