@@ -158,15 +158,12 @@ fn fragment_ratios_in_the_simulation_follow_eq18() {
     }));
 }
 
-#[test]
-fn halving_dt_leaves_breaking_forces_unchanged() {
-    let base = CompressionTest {
-        n: 1000,
-        ..CompressionTest::default()
-    };
+/// Two-sample KS p-value of the breaking forces at `base`'s time step against half of it
+/// (and another seed).
+fn dt_halving_p_value(base: CompressionTest) -> f64 {
     let fine = CompressionTest {
-        steps_per_contact: 100.0,
-        seed: 2,
+        steps_per_contact: 2.0 * base.steps_per_contact,
+        seed: base.seed + 1,
         ..base
     };
     let a = base.run(|_, _| {}).unwrap();
@@ -176,8 +173,18 @@ fn halving_dt_leaves_breaking_forces_unchanged() {
     let d = ks_two_sample(&mut fa, &mut fb);
     let n_eff = (fa.len() * fb.len()) as f64 / (fa.len() + fb.len()) as f64;
     let p = ks_p_value(d, n_eff);
-    eprintln!("dt vs dt/2: two-sample KS D = {d:.4}, p = {p:.3}");
-    assert!(p > 0.01, "dt vs dt/2: D = {d}, p = {p}");
+    eprintln!("{:?}, dt vs dt/2: two-sample KS D = {d:.4}, p = {p:.3}", base.rule);
+    p
+}
+
+#[test]
+fn halving_dt_leaves_breaking_forces_unchanged() {
+    let p = dt_halving_p_value(CompressionTest {
+        n: 1000,
+        seed: 1,
+        ..CompressionTest::default()
+    });
+    assert!(p > 0.01, "dt vs dt/2: p = {p}");
 }
 
 /// Reading (a) of the fracture rule (`DecisionRule::PerParticleMax`): a disk between two
@@ -226,23 +233,11 @@ fn per_particle_rule_draws_once_at_the_largest_force() {
 
 #[test]
 fn per_particle_rule_is_independent_of_dt() {
-    let base = CompressionTest {
+    let p = dt_halving_p_value(CompressionTest {
         n: 1000,
         rule: DecisionRule::PerParticleMax,
         seed: 21,
         ..CompressionTest::default()
-    };
-    let fine = CompressionTest {
-        steps_per_contact: 100.0,
-        seed: 22,
-        ..base
-    };
-    let a = base.run(|_, _| {}).unwrap();
-    let b = fine.run(|_, _| {}).unwrap();
-    assert!((b.dt / a.dt - 0.5).abs() < 1e-9);
-    let (mut fa, mut fb) = (a.forces.clone(), b.forces.clone());
-    let d = ks_two_sample(&mut fa, &mut fb);
-    let n_eff = (fa.len() * fb.len()) as f64 / (fa.len() + fb.len()) as f64;
-    let p = ks_p_value(d, n_eff);
-    assert!(p > 0.01, "dt vs dt/2 under reading (a): D = {d}, p = {p}");
+    });
+    assert!(p > 0.01, "dt vs dt/2 under reading (a): p = {p}");
 }

@@ -446,31 +446,29 @@ fn fig6(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> R
     save_png(plot.to_canvas(), figures.join("fig6.png"), out)
 }
 
-/// Heat maps of several tasks on one scale.
-#[allow(clippy::too_many_arguments)]
+/// One colour scale for several maps: from 0 (linear) or from the smallest positive value
+/// (logarithmic) to the largest value of all of them.
+fn shared_scale<'a>(values: impl Iterator<Item = &'a [f64]> + Clone, log: bool) -> Res<ColorScale> {
+    let all = values.flat_map(|v| v.iter().copied());
+    let hi = all.clone().fold(0.0, f64::max);
+    let lo_pos = all.filter(|v| *v > 0.0).fold(f64::INFINITY, f64::min);
+    Ok(if log && lo_pos.is_finite() && hi > lo_pos {
+        ColorScale::log(lo_pos, hi)?
+    } else {
+        ColorScale::linear(0.0, hi.max(1e-12))?
+    })
+}
+
+/// Heat maps of several tasks on `scale`, one file per task.
 fn maps(
     tasks: &[(&Done, String, Vec<f64>)],
-    log: bool,
+    scale: ColorScale,
     caption: &str,
     name: &str,
     quick: bool,
     figures: &Path,
     out: &mut Vec<PathBuf>,
 ) -> Res<()> {
-    let hi = tasks
-        .iter()
-        .flat_map(|t| t.2.iter().copied())
-        .fold(0.0, f64::max);
-    let lo_pos = tasks
-        .iter()
-        .flat_map(|t| t.2.iter().copied())
-        .filter(|v| *v > 0.0)
-        .fold(f64::INFINITY, f64::min);
-    let scale = if log && lo_pos.is_finite() && hi > lo_pos {
-        ColorScale::log(lo_pos, hi)?
-    } else {
-        ColorScale::linear(0.0, hi.max(1e-12))?
-    };
     for (d, title, values) in tasks {
         let grid = grid_of(&d.result)?;
         let map = Heatmap::new(values, grid, scale)
@@ -502,7 +500,8 @@ fn fig7(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> R
         );
         tasks.push((d, title, per_s));
     }
-    maps(&tasks, true, "fractures / s", "fig7", quick, figures, out)
+    let scale = shared_scale(tasks.iter().map(|t| t.2.as_slice()), true)?;
+    maps(&tasks, scale, "fractures / s", "fig7", quick, figures, out)
 }
 
 fn fig12(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> Res<()> {
@@ -511,7 +510,8 @@ fn fig12(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> 
         let rows = csv(&d.dir.join("fields.csv"))?;
         tasks.push((d, omega_title(d.result.spec.speed), col(&rows, 4)));
     }
-    maps(&tasks, false, "sum P_i (dyn)", "fig12", quick, figures, out)
+    let scale = shared_scale(tasks.iter().map(|t| t.2.as_slice()), false)?;
+    maps(&tasks, scale, "sum P_i (dyn)", "fig12", quick, figures, out)
 }
 
 fn fig13(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> Res<()> {
@@ -524,38 +524,10 @@ fn fig13(done: &[Done], quick: bool, figures: &Path, out: &mut Vec<PathBuf>) -> 
         chain.push((d, format!("chains, {t}"), col(&rows, 6)));
     }
     // One scale for all six maps (the paper's "unique throughout the images").
-    let hi = free
-        .iter()
-        .chain(&chain)
-        .flat_map(|t| t.2.iter().copied())
-        .fold(0.0, f64::max);
-    maps_fixed(&free, hi, "fig13_free", quick, figures, out)?;
-    maps_fixed(&chain, hi, "fig13_chain", quick, figures, out)
-}
-
-fn maps_fixed(
-    tasks: &[(&Done, String, Vec<f64>)],
-    hi: f64,
-    name: &str,
-    quick: bool,
-    figures: &Path,
-    out: &mut Vec<PathBuf>,
-) -> Res<()> {
-    let scale = ColorScale::linear(0.0, hi.max(1e-12))?;
-    for (d, title, values) in tasks.iter() {
-        let grid = grid_of(&d.result)?;
-        let map = Heatmap::new(values, grid, scale)
-            .skip_zero(true)
-            .circle_outline([0.0, 0.0], d.result.inner_radius)
-            .caption("grains P > 3000 / frame")
-            .title(format!("{}{title}", lead(quick)));
-        save_png(
-            map.to_canvas(),
-            figures.join(format!("{name}_{:.3}nc.png", d.result.spec.speed)),
-            out,
-        )?;
-    }
-    Ok(())
+    let scale = shared_scale(free.iter().chain(&chain).map(|t| t.2.as_slice()), false)?;
+    let caption = "grains P > 3000 / frame";
+    maps(&free, scale, caption, "fig13_free", quick, figures, out)?;
+    maps(&chain, scale, caption, "fig13_chain", quick, figures, out)
 }
 
 /// Chain rows `(L, count, mean P_max, se)` with at least `min` chains.
