@@ -173,7 +173,10 @@ fn dt_halving_p_value(base: CompressionTest) -> f64 {
     let d = ks_two_sample(&mut fa, &mut fb);
     let n_eff = (fa.len() * fb.len()) as f64 / (fa.len() + fb.len()) as f64;
     let p = ks_p_value(d, n_eff);
-    eprintln!("{:?}, dt vs dt/2: two-sample KS D = {d:.4}, p = {p:.3}", base.rule);
+    eprintln!(
+        "{:?}, dt vs dt/2: two-sample KS D = {d:.4}, p = {p:.3}",
+        base.rule
+    );
     p
 }
 
