@@ -92,6 +92,30 @@ fn fragment_ratio_follows_eq18_ks() {
     assert!(ks_p_value(d_wrong, n as f64) < 0.01);
 }
 
+/// The crushing test's fit: Weibull slope 4 (z = 2 in 2D) within 3 standard errors, the
+/// constant per stress source within 3 relative standard errors `1 / sqrt(n)` (slope fixed),
+/// and the mass conserved to rounding.
+fn assert_slope_4_and_constant_c(
+    t: &CompressionTest,
+    r: &grist::breakage::compression::CompressionResult,
+) {
+    let fit = r.fit.unwrap();
+    assert!(
+        (fit.slope_mle - 4.0).abs() < 3.0 * fit.slope_mle_se,
+        "{:?}: {fit:?}",
+        t.rule
+    );
+    let rel = 1.0 / (t.n as f64).sqrt();
+    assert!(
+        (r.fitted_c / r.strength.c - 1.0).abs() < 3.0 * rel,
+        "{:?}: c per source {} vs {}",
+        t.rule,
+        r.fitted_c,
+        r.strength.c
+    );
+    assert!(r.mass_error.abs() < 1e-13, "{}", r.mass_error);
+}
+
 #[test]
 fn crushing_test_slope_ratio_and_conservation() {
     let t = CompressionTest::default();
@@ -102,19 +126,7 @@ fn crushing_test_slope_ratio_and_conservation() {
         "slope MLE {:.3} +- {:.3}, LSQ {:.3}, c {:.3e} (true {:.3e}), mass error {:e}",
         fit.slope_mle, fit.slope_mle_se, fit.slope_lsq, r.fitted_c, r.strength.c, r.mass_error
     );
-    assert!(
-        (fit.slope_mle - 4.0).abs() < 3.0 * fit.slope_mle_se,
-        "{fit:?}"
-    );
-    // c with the slope fixed: relative standard error 1 / sqrt(n).
-    let rel = 1.0 / (t.n as f64).sqrt();
-    assert!(
-        (r.fitted_c / r.strength.c - 1.0).abs() < 3.0 * rel,
-        "{} vs {}",
-        r.fitted_c,
-        r.strength.c
-    );
-    assert!(r.mass_error.abs() < 1e-13, "{}", r.mass_error);
+    assert_slope_4_and_constant_c(&t, &r);
     assert!(r.momentum_error < 1e-13, "{}", r.momentum_error);
     // z = 1.5: slope 3.
     let t15 = CompressionTest {
@@ -203,19 +215,7 @@ fn per_particle_rule_draws_once_at_the_largest_force() {
     };
     let r = t.run(|_, _| {}).unwrap();
     assert_eq!(r.forces.len(), t.n, "every disk broke");
-    let fit = r.fit.unwrap();
-    assert!(
-        (fit.slope_mle - 4.0).abs() < 3.0 * fit.slope_mle_se,
-        "{fit:?}"
-    );
-    let rel = 1.0 / (t.n as f64).sqrt();
-    assert!(
-        (r.fitted_c / r.strength.c - 1.0).abs() < 3.0 * rel,
-        "c per draw {} vs {}",
-        r.fitted_c,
-        r.strength.c
-    );
-    assert!(r.mass_error.abs() < 1e-13, "{}", r.mass_error);
+    assert_slope_4_and_constant_c(&t, &r);
     // Median breaking forces: one source breaks at 2^(1/4) = 1.19 times the force of two.
     let median = |mut f: Vec<f64>| {
         f.sort_by(f64::total_cmp);

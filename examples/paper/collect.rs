@@ -274,24 +274,21 @@ fn snapshots(
     Ok(())
 }
 
-fn hz_title(speed: f64) -> String {
-    let k = section4_speeds()
-        .iter()
-        .position(|s| (s - speed).abs() < 1e-9);
-    match k {
-        Some(k) => format!("{} Hz = {speed:.2} n_c", SECTION4_HZ[k]),
+/// `"<paper value> <unit> = <speed> n_c"` when `speed` is one of `speeds` (the paper's
+/// values in the same order), else the speed alone.
+fn paper_title(speed: f64, speeds: &[f64], paper: &[f64], unit: &str) -> String {
+    match speeds.iter().position(|s| (s - speed).abs() < 1e-9) {
+        Some(k) => format!("{} {unit} = {speed:.2} n_c", paper[k]),
         None => format!("{speed:.2} n_c"),
     }
 }
 
+fn hz_title(speed: f64) -> String {
+    paper_title(speed, &section4_speeds(), &SECTION4_HZ, "Hz")
+}
+
 fn omega_title(speed: f64) -> String {
-    let k = section5_speeds()
-        .iter()
-        .position(|s| (s - speed).abs() < 1e-9);
-    match k {
-        Some(k) => format!("{} rad/s = {speed:.2} n_c", SECTION5_OMEGA[k]),
-        None => format!("{speed:.2} n_c"),
-    }
+    paper_title(speed, &section5_speeds(), &SECTION5_OMEGA, "rad/s")
 }
 
 fn section4(done: &[Done]) -> Vec<&Done> {
