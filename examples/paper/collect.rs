@@ -694,7 +694,7 @@ fn yes(b: bool) -> &'static str {
 /// The markdown tables: every task's numbers, and the paper's statements with verdicts.
 fn tables(study: &Study, done: &[Done], quick: bool) -> String {
     let mut s = format!(
-        "<!-- written by `cargo run --release --example paper -- collect {}{}` -->\n\n",
+        "<!-- written by `cargo run --release --features serde --example paper -- collect {}{}` -->\n\n",
         study.name(),
         if quick { " --quick" } else { "" }
     );

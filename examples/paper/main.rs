@@ -2,20 +2,22 @@
 //! protocol: one command per figure.
 //!
 //! ```text
-//! cargo run --release --example paper -- fig6            # run fig6's tasks, then draw it
-//! cargo run --release --example paper -- fig6 --quick    # minutes: same analysis, labelled QUICK
-//! cargo run --release --example paper -- plan fig6       # list the tasks (Slurm array indices)
-//! cargo run --release --example paper -- run-task fig6 --index 3
-//! cargo run --release --example paper -- collect all     # redraw every figure from data/paper
-//! cargo run --release --example paper -- --help
+//! cargo run --release --features serde --example paper -- fig6            # run fig6's tasks, then draw it
+//! cargo run --release --features serde --example paper -- fig6 --quick    # minutes: same analysis, labelled QUICK
+//! cargo run --release --features serde --example paper -- plan fig6       # list the tasks (Slurm array indices)
+//! cargo run --release --features serde --example paper -- run-task fig6 --index 3
+//! cargo run --release --features serde --example paper -- collect all     # redraw every figure from data/paper
+//! cargo run --release --features serde --example paper -- --help
 //! ```
 //!
 //! Every task is one mill run keyed by its parameters and seed; its small results (JSON, CSV)
 //! go into `data/paper/<key>/`. A rerun skips finished tasks (their `result.json` exists) and
-//! starts a killed one again. Tasks run side by side, one core each. See
+//! resumes a killed one from its checkpoint. Tasks run side by side, one core each. See
 //! `docs/paper-reproduction.md`.
 
 mod collect;
+mod files;
+mod resume;
 mod study;
 mod task;
 
@@ -26,7 +28,7 @@ use std::time::{Duration, Instant};
 use study::{Study, TaskSpec};
 
 const USAGE: &str = "\
-Usage: cargo run --release --example paper -- [COMMAND] STUDY [OPTIONS]
+Usage: cargo run --release --features serde --example paper -- [COMMAND] STUDY [OPTIONS]
 
 Reproduces the figures of Buchholtz, Freund & Poeschel (2000), sections 4 and 5, at the
 paper's protocol (a transient shown stationary by a test on the run's own series, then
@@ -35,8 +37,9 @@ paper's protocol (a transient shown stationary by a test on the run's own series
 Commands:
   STUDY                run the study's unfinished tasks, then draw its figures (default)
   plan STUDY           list the tasks: index, key, status (done; running, in another
-                       process now; started, then killed; stale, done by another
-                       runner version or at another time step; todo)
+                       process now; started, then killed: resumes from its checkpoint;
+                       stale, done by another runner version or at another time step;
+                       todo)
   run STUDY            run the unfinished tasks, do not draw
   run-task STUDY       run one task: --index I (a Slurm array index)
   collect STUDY        draw the figures and tables from the finished tasks
@@ -56,6 +59,8 @@ Options:
   --figures DIR        figures and tables (default docs/img/paper, with --quick
                        target/paper/quick)
   --jobs N             tasks side by side (default: the number of cores)
+  --checkpoint-every T simulated seconds between a task's checkpoints (default 0.5;
+                       0 = none); a killed task resumes from its checkpoint
   --index I            the task of run-task
   -h, --help           print this help and exit
 
@@ -79,6 +84,7 @@ struct Opts {
     data: PathBuf,
     figures: PathBuf,
     jobs: usize,
+    checkpoint_every: f64,
 }
 
 fn bad(msg: impl std::fmt::Display) -> ! {
@@ -94,6 +100,7 @@ fn parse(args: &[String]) -> Opts {
     let mut figures = None;
     let mut jobs = std::thread::available_parallelism().map_or(1, usize::from);
     let mut index = None;
+    let mut checkpoint_every = task::Checkpointing::default().every;
     let mut k = 0;
     while k < args.len() {
         let a = args[k].as_str();
@@ -126,6 +133,18 @@ fn parse(args: &[String]) -> Opts {
                     .ok()
                     .filter(|n| (1..=256).contains(n))
                     .unwrap_or_else(|| bad(format!("invalid `--jobs {v}`: expected 1 to 256")));
+            }
+            "--checkpoint-every" => {
+                let v = value(&mut k);
+                checkpoint_every = v
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|t| t.is_finite() && *t >= 0.0)
+                    .unwrap_or_else(|| {
+                        bad(format!(
+                            "invalid `--checkpoint-every {v}`: expected simulated seconds >= 0"
+                        ))
+                    });
             }
             "--index" => {
                 let v = value(&mut k);
@@ -175,6 +194,7 @@ fn parse(args: &[String]) -> Opts {
         data,
         figures,
         jobs,
+        checkpoint_every,
     }
 }
 
@@ -231,7 +251,7 @@ fn status(data: &Path, t: &TaskSpec) -> &'static str {
         "stale"
     } else if running(&dir) {
         "running"
-    } else if dir.join("progress.json").exists() {
+    } else if dir.join("progress.json").exists() || dir.join(resume::FILE).exists() {
         "started"
     } else {
         "todo"
@@ -239,13 +259,34 @@ fn status(data: &Path, t: &TaskSpec) -> &'static str {
 }
 
 /// Whether another process is running the task now: its progress file (rewritten every
-/// few seconds while it runs) is younger than a minute.
+/// few seconds while it runs) is younger than a minute, and, when it was written on this
+/// host, the process that wrote it is alive (a killed task is resumed at once).
 fn running(dir: &Path) -> bool {
-    std::fs::metadata(dir.join("progress.json"))
+    let path = dir.join("progress.json");
+    let fresh = std::fs::metadata(&path)
         .and_then(|m| m.modified())
         .ok()
         .and_then(|t| t.elapsed().ok())
-        .is_some_and(|age| age < Duration::from_secs(60))
+        .is_some_and(|age| age < Duration::from_secs(60));
+    if !fresh {
+        return false;
+    }
+    let writer = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok());
+    match writer {
+        Some(v) if v["host"].as_str() == Some(host().as_str()) => {
+            !matches!(v["pid"].as_u64(), Some(pid) if !Path::new(&format!("/proc/{pid}")).exists())
+        }
+        _ => true,
+    }
+}
+
+/// This machine's name (Linux), empty where unknown.
+fn host() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .map(|s| s.trim().to_string())
+        .unwrap_or_default()
 }
 
 fn plan(opts: &Opts, tasks: &[TaskSpec]) {
@@ -268,11 +309,19 @@ fn run_one(opts: &Opts, t: &TaskSpec) -> task::Res<String> {
         )?;
         let start = Instant::now();
         let progress_file = dir.join("progress.json");
-        task::run(t, &dir, |sim_t, planned, phase| {
+        let ck = task::Checkpointing {
+            every: opts.checkpoint_every,
+            stop_after_blocks: None,
+        };
+        // The ETA from this process's own pace (a resumed task starts part-way).
+        let mut first: Option<f64> = None;
+        let (pid, host) = (std::process::id(), host());
+        task::run(t, &dir, ck, |sim_t, planned, phase| {
             let wall = start.elapsed().as_secs_f64();
-            let frac = (sim_t / planned).min(1.0);
-            let eta = if frac > 0.0 {
-                wall * (1.0 - frac) / frac
+            let t0 = *first.get_or_insert(sim_t);
+            let pace = (sim_t - t0) / wall.max(1e-9);
+            let eta = if pace > 0.0 {
+                (planned - sim_t).max(0.0) / pace
             } else {
                 f64::NAN
             };
@@ -280,7 +329,8 @@ fn run_one(opts: &Opts, t: &TaskSpec) -> task::Res<String> {
                 &progress_file,
                 format!(
                     "{{\"phase\":\"{phase}\",\"t\":{sim_t},\"planned\":{planned},\
-                     \"wall\":{wall:.1},\"eta\":{eta:.0}}}\n"
+                     \"wall\":{wall:.1},\"eta\":{eta:.0},\"pid\":{pid},\"host\":{}}}\n",
+                    serde_json::Value::from(host.as_str())
                 ),
             );
             eprintln!(
@@ -341,6 +391,8 @@ fn run_all(opts: &Opts, tasks: &[TaskSpec]) -> task::Res<String> {
                 .arg(i.to_string())
                 .arg("--data")
                 .arg(&opts.data)
+                .arg("--checkpoint-every")
+                .arg(opts.checkpoint_every.to_string())
                 .env("RAYON_NUM_THREADS", "1")
                 .stdout(Stdio::null())
                 .stderr(log);

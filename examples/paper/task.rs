@@ -1,6 +1,9 @@
 //! One task: build the mill, relax until the run's own series are stationary, measure, and
-//! write the small results (JSON, CSV) into the task's folder.
+//! write the small results (JSON, CSV) into the task's folder; a checkpoint every few
+//! blocks lets a killed task continue where it was ([`crate::resume`]).
 
+use crate::files;
+use crate::resume::{self, Spent};
 use crate::study::{mill_variant, Protocol, TaskSpec};
 use grist::analysis::{
     Bins, ChainParams, ForceChains, FragmentDistribution, Grid, Observables, ObservablesConfig,
@@ -8,10 +11,10 @@ use grist::analysis::{
 };
 use grist::assemblies::ball_mill::{BallMill, Mill};
 use grist::breakage::WeibullBreakage;
+use grist::checkpoint::CheckpointPart;
 use grist::frame::{Frame, Partner};
 use grist::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
@@ -144,6 +147,9 @@ pub struct Timing {
     #[serde(alias = "cpu_seconds_per_sim_second")]
     pub seconds_per_sim_second: f64,
     pub host_threads: usize,
+    /// How many times the task was resumed from its checkpoint.
+    #[serde(default)]
+    pub resumes: u32,
 }
 
 /// CPU time of the calling thread (s), from `/proc/self/schedstat` (nanoseconds on CPU).
@@ -209,24 +215,60 @@ pub fn time_step(spec: &TaskSpec) -> Res<f64> {
     })
 }
 
-/// Runs a task and writes its folder. `progress` gets `(simulated time, planned time,
-/// phase)` every few seconds.
-pub fn run(spec: &TaskSpec, dir: &Path, mut progress: impl FnMut(f64, f64, &str)) -> Res<()> {
+/// How a task saves its progress.
+#[derive(Clone, Copy, Debug)]
+pub struct Checkpointing {
+    /// Simulated time between checkpoints (s), rounded to whole blocks; 0 = never.
+    pub every: f64,
+    /// Stop, as if killed, at the first checkpoint after this many blocks (tests).
+    pub stop_after_blocks: Option<usize>,
+}
+
+impl Default for Checkpointing {
+    /// Every 0.5 s of simulated time (about 30 CPU seconds of a section-4 task).
+    fn default() -> Self {
+        Self {
+            every: 0.5,
+            stop_after_blocks: None,
+        }
+    }
+}
+
+/// How [`run`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// `result.json` written.
+    Finished,
+    /// Stopped at a checkpoint ([`Checkpointing::stop_after_blocks`]).
+    Stopped,
+}
+
+/// Runs a task and writes its folder, resuming from the folder's checkpoint when there is a
+/// usable one. `progress` gets `(simulated time, planned time, phase)` every few seconds.
+pub fn run(
+    spec: &TaskSpec,
+    dir: &Path,
+    ck: Checkpointing,
+    mut progress: impl FnMut(f64, f64, &str),
+) -> Res<Outcome> {
     let (desc, breakage) = mill_variant(&spec.mill)?;
     let desc = desc.with_speed_fraction(spec.speed).with_seed(spec.seed);
     std::fs::create_dir_all(dir)?;
     if breakage {
-        let model = desc.paper_breakage()?.with_rule(spec.decision_rule());
-        let mill = desc.build_with(Gear6::new(), model)?;
-        drive(spec, &desc, mill, dir, &mut progress)
+        let build = || -> Res<_> {
+            let model = desc.paper_breakage()?.with_rule(spec.decision_rule());
+            Ok(desc.build_with(Gear6::new(), model)?)
+        };
+        drive(spec, &desc, build, dir, ck, &mut progress)
     } else {
-        let mill = desc.build_with(Gear6::new(), NoBreakage)?;
-        drive(spec, &desc, mill, dir, &mut progress)
+        let build = || -> Res<_> { Ok(desc.build_with(Gear6::new(), NoBreakage)?) };
+        drive(spec, &desc, build, dir, ck, &mut progress)
     }
 }
 
 /// The measurement accumulators of one run.
-struct Measure {
+#[derive(Debug, Serialize, Deserialize)]
+pub struct Measure {
     obs: Observables<D2>,
     sizes: FragmentDistribution,
     p99: Vec<f64>,
@@ -347,162 +389,324 @@ fn block<I: Integrator<D2>, B: Book>(
     ))
 }
 
-fn drive<I: Integrator<D2>, B: Book>(
+/// The driver's state between blocks: with the simulation's checkpoint, all a killed task
+/// needs to continue on the same trajectory to the same result ([`crate::resume`]).
+#[derive(Debug, Serialize, Deserialize)]
+pub struct RunState {
+    blocks: Vec<Block>,
+    /// The stationarity test's z per series at the end of the relaxation.
+    verdict_z: [f64; 3],
+    stationary: bool,
+    free_steps: u64,
+    /// Free plus booked mass at the start (g).
+    mass0: f64,
+    /// `None` while relaxing.
+    measuring: Option<Measuring>,
+}
+
+/// The measurement phase's state.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct Measuring {
+    meas: Measure,
+    relax_time: f64,
+    f_start: u64,
+    t_start: f64,
+    step_no: u64,
+    seen: u64,
+}
+
+/// The per-task constants of the driver.
+struct Plan {
+    proto: Protocol,
+    block_steps: u64,
+    frame_every: u64,
+    sizes_every: u64,
+    measure_blocks: usize,
+    checkpoint_blocks: usize,
+}
+
+impl Plan {
+    fn new(spec: &TaskSpec, dt: f64, ck: Checkpointing) -> Self {
+        let proto: Protocol = spec.params();
+        Self {
+            proto,
+            block_steps: ((proto.block / dt).round() as u64).max(1),
+            frame_every: ((proto.frame_every / dt).round() as u64).max(1),
+            // Every this many frames (not steps: the two step counts need not divide).
+            sizes_every: ((FRAGMENT_SAMPLE_EVERY / proto.frame_every).round() as u64).max(1),
+            measure_blocks: ((proto.measure / proto.block).round() as usize).max(1),
+            checkpoint_blocks: if ck.every > 0.0 {
+                ((ck.every / proto.block).round() as usize).max(1)
+            } else {
+                usize::MAX
+            },
+        }
+    }
+
+    fn done(&self, st: &RunState) -> bool {
+        st.measuring.is_some()
+            && st.blocks.iter().filter(|b| b.phase == "measure").count() >= self.measure_blocks
+    }
+}
+
+fn drive<I, B>(
     spec: &TaskSpec,
     desc: &BallMill,
-    mut mill: Mill<I, B>,
+    build: impl Fn() -> Res<Mill<I, B>>,
     dir: &Path,
+    ck: Checkpointing,
     progress: &mut impl FnMut(f64, f64, &str),
-) -> Res<()> {
-    let proto: Protocol = spec.params();
-    let dt = mill.sim.dt();
-    let block_steps = ((proto.block / dt).round() as u64).max(1);
-    let test = StationarityTest::new(proto.window, 2.0, 0.02)?;
-    let mass0 = mill.sim.particles().free_mass() + mill.sim.breakage().booked_mass();
+) -> Res<Outcome>
+where
+    I: Integrator<D2> + CheckpointPart,
+    B: Book + CheckpointPart,
+    B::PairState: Serialize + serde::de::DeserializeOwned,
+{
+    let mut mill = build()?;
+    let path = dir.join(resume::FILE);
+    let (mut st, before) = match resume::load(&path, spec, &mut mill.sim) {
+        Ok(Some((st, spent))) => {
+            eprintln!(
+                "{}: resumed from its checkpoint at t = {:.3} s (resume {})",
+                spec.key(),
+                mill.sim.time(),
+                spent.resumes
+            );
+            (st, spent)
+        }
+        Ok(None) => (RunState::fresh(&mill), Spent::default()),
+        Err(e) => {
+            eprintln!("{}: checkpoint not used ({e}); starting again", spec.key());
+            if matches!(e, resume::LoadError::SimChanged(_)) {
+                mill = build()?;
+            }
+            (RunState::fresh(&mill), Spent::default())
+        }
+    };
+    let plan = Plan::new(spec, mill.sim.dt(), ck);
+    let test = StationarityTest::new(plan.proto.window, 2.0, 0.02)?;
     let cpu0 = thread_cpu_seconds().unwrap_or(0.0);
     let mut clock = Clock {
         start: Instant::now(),
         last: Instant::now(),
     };
-    let mut free_steps = 0u64;
-    let mut blocks: Vec<Block> = Vec::new();
-    let planned = |relax: f64| relax + proto.measure;
-
-    // Relaxation, block by block, until the series pass the stationarity test.
-    let mut verdict_z = [f64::NAN; 3];
-    let mut stationary = false;
-    loop {
-        let f0 = mill.sim.breakage().fractures();
-        let (power, torque) = block(&mut mill, block_steps, &mut free_steps, |m, _| {
-            if clock.due() {
-                progress(m.sim.time(), planned(proto.relax_max), "relax");
-            }
-            Ok(())
-        })?;
-        blocks.push(Block {
-            t: mill.sim.time(),
-            phase: "relax".into(),
-            fractures: mill.sim.breakage().fractures() - f0,
-            particles: mill.grain_count() as u64,
-            power,
-            torque,
-        });
-        let t = mill.sim.time();
-        if t >= proto.relax_min - 0.5 * proto.block {
-            let series = series_of(&blocks);
-            let refs: Vec<&[f64]> = series.iter().map(Vec::as_slice).collect();
-            if let Some(v) = test.all(&refs) {
-                for (z, v) in verdict_z.iter_mut().zip(&v) {
-                    let windows = if v.relative <= 0.02 { 0.0 } else { v.z };
-                    let trend = if v.trend_relative <= 0.02 {
-                        0.0
-                    } else {
-                        v.trend_z
-                    };
-                    *z = windows.max(trend);
-                }
-                if v.iter().all(|v| v.stationary) {
-                    stationary = true;
-                    break;
-                }
-            }
-        }
-        if t >= proto.relax_max - 0.5 * proto.block {
-            break;
-        }
-    }
-    let relax_time = mill.sim.time();
-    eprintln!(
-        "{}: relaxed {:.2} s ({}), measuring {} s",
-        spec.key(),
-        relax_time,
-        if stationary {
-            "stationary"
-        } else {
-            "NOT stationary"
-        },
-        proto.measure
-    );
-
-    // Measurement.
-    let m = desc.drum_radius;
-    let config = ObservablesConfig::default()
-        .with_chains(ChainParams::default())
-        .with_grid(Grid::around([0.0, 0.0], m, GRID_CELLS)?);
-    let mass = |r: f64| desc.density * std::f64::consts::PI * r * r * desc.thickness;
-    let m_sieve = mass(
-        mill.sim
-            .breakage()
-            .sieve_radius()
-            .unwrap_or(desc.grain_radius.min()),
-    );
-    let m_raw = mass(desc.grain_radius.max());
-    let mut meas = Measure {
-        obs: Observables::<D2>::new(config)?,
-        sizes: FragmentDistribution::new(
-            Bins::log(m_sieve, m_raw * (1.0 + 1e-9), 12)?,
-            SizeMeasure::Mass,
-        ),
-        p99: Vec::new(),
-        pmax: Vec::new(),
-        pmean: Vec::new(),
-        contrast: Vec::new(),
-        radial: vec![0; RADIAL_BINS],
-        lower: 0,
-        events: 0,
-        inner: mill.layout.inner_radius,
+    let spent = |clock: &Clock| Spent {
+        cpu: before.cpu + (thread_cpu_seconds().unwrap_or(0.0) - cpu0),
+        wall: before.wall + clock.start.elapsed().as_secs_f64(),
+        resumes: before.resumes,
     };
-    let frame_every = ((proto.frame_every / dt).round() as u64).max(1);
-    // Every this many frames (not steps: the two step counts need not divide).
-    let sizes_every = ((FRAGMENT_SAMPLE_EVERY / proto.frame_every).round() as u64).max(1);
-    let measure_blocks = ((proto.measure / proto.block).round() as u64).max(1);
-    let f_start = mill.sim.breakage().fractures();
-    let t_start = mill.sim.time();
-    meas.sizes.sample(&mill.sim.frame());
-    let mut step_no = 0u64;
-    let mut seen = f_start;
-    for _ in 0..measure_blocks {
-        let f0 = mill.sim.breakage().fractures();
-        let (power, torque) = block(&mut mill, block_steps, &mut free_steps, |m, _| {
-            step_no += 1;
-            let fr = m.sim.breakage().fractures();
-            if fr > seen {
-                for x in m.sim.breakage().fracture_positions(seen as usize) {
-                    meas.event(x);
-                }
-                seen = fr;
+    while !plan.done(&st) {
+        if st.measuring.is_none() {
+            relax_block(
+                spec, desc, &mut mill, &mut st, &plan, &test, &mut clock, progress,
+            )?;
+        } else {
+            measure_block(&mut mill, &mut st, &plan, &mut clock, progress)?;
+        }
+        if st.blocks.len() % plan.checkpoint_blocks == 0 && !plan.done(&st) {
+            resume::save(&path, spec, &mill.sim, &st, spent(&clock))?;
+            if ck.stop_after_blocks.is_some_and(|n| st.blocks.len() >= n) {
+                return Ok(Outcome::Stopped);
             }
-            if step_no % frame_every == 0 {
-                let frame = m.sim.frame();
-                meas.frame(&frame);
-                if meas.obs.frames() % sizes_every == 0 {
-                    meas.sizes.sample(&frame);
-                }
-            }
-            if clock.due() {
-                progress(m.sim.time(), relax_time + proto.measure, "measure");
-            }
-            Ok(())
-        })?;
-        blocks.push(Block {
-            t: mill.sim.time(),
-            phase: "measure".into(),
-            fractures: mill.sim.breakage().fractures() - f0,
-            particles: mill.grain_count() as u64,
-            power,
-            torque,
-        });
+        }
     }
-    let measured = mill.sim.time() - t_start;
-    let wall = clock.start.elapsed().as_secs_f64();
-    let last = mill.sim.frame();
+    finish(spec, desc, &mill, st, &plan, dir, spent(&clock))?;
+    let _ = std::fs::remove_file(&path);
+    Ok(Outcome::Finished)
+}
 
-    // Files.
-    write_blocks(dir, &blocks)?;
-    write_fields(dir, &meas.obs)?;
-    write_chains(dir, &meas.obs)?;
-    write_fragments(dir, &meas.sizes)?;
-    write_snapshot(dir, &last)?;
+impl RunState {
+    fn fresh<I: Integrator<D2>, B: Book>(mill: &Mill<I, B>) -> Self {
+        Self {
+            blocks: Vec::new(),
+            verdict_z: [f64::NAN; 3],
+            stationary: false,
+            free_steps: 0,
+            mass0: mill.sim.particles().free_mass() + mill.sim.breakage().booked_mass(),
+            measuring: None,
+        }
+    }
+}
+
+/// One relaxation block; ends the relaxation when the series pass the stationarity test
+/// or the longest relaxation is reached.
+#[allow(clippy::too_many_arguments)]
+fn relax_block<I: Integrator<D2>, B: Book>(
+    spec: &TaskSpec,
+    desc: &BallMill,
+    mill: &mut Mill<I, B>,
+    st: &mut RunState,
+    plan: &Plan,
+    test: &StationarityTest,
+    clock: &mut Clock,
+    progress: &mut impl FnMut(f64, f64, &str),
+) -> Res<()> {
+    let proto = &plan.proto;
+    let f0 = mill.sim.breakage().fractures();
+    let (power, torque) = block(mill, plan.block_steps, &mut st.free_steps, |m, _| {
+        if clock.due() {
+            progress(m.sim.time(), proto.relax_max + proto.measure, "relax");
+        }
+        Ok(())
+    })?;
+    st.blocks.push(Block {
+        t: mill.sim.time(),
+        phase: "relax".into(),
+        fractures: mill.sim.breakage().fractures() - f0,
+        particles: mill.grain_count() as u64,
+        power,
+        torque,
+    });
+    let t = mill.sim.time();
+    let mut end = t >= proto.relax_max - 0.5 * proto.block;
+    if t >= proto.relax_min - 0.5 * proto.block {
+        let series = series_of(&st.blocks);
+        let refs: Vec<&[f64]> = series.iter().map(Vec::as_slice).collect();
+        if let Some(v) = test.all(&refs) {
+            for (z, v) in st.verdict_z.iter_mut().zip(&v) {
+                let windows = if v.relative <= 0.02 { 0.0 } else { v.z };
+                let trend = if v.trend_relative <= 0.02 {
+                    0.0
+                } else {
+                    v.trend_z
+                };
+                *z = windows.max(trend);
+            }
+            if v.iter().all(|v| v.stationary) {
+                st.stationary = true;
+                end = true;
+            }
+        }
+    }
+    if end {
+        eprintln!(
+            "{}: relaxed {:.2} s ({}), measuring {} s",
+            spec.key(),
+            t,
+            if st.stationary {
+                "stationary"
+            } else {
+                "NOT stationary"
+            },
+            proto.measure
+        );
+        st.measuring = Some(Measuring::start(desc, mill)?);
+    }
+    Ok(())
+}
+
+impl Measuring {
+    /// The accumulators at the start of the measurement (one fragment sample taken).
+    fn start<I: Integrator<D2>, B: Book>(desc: &BallMill, mill: &Mill<I, B>) -> Res<Self> {
+        let m = desc.drum_radius;
+        let config = ObservablesConfig::default()
+            .with_chains(ChainParams::default())
+            .with_grid(Grid::around([0.0, 0.0], m, GRID_CELLS)?);
+        let mass = |r: f64| desc.density * std::f64::consts::PI * r * r * desc.thickness;
+        let m_sieve = mass(
+            mill.sim
+                .breakage()
+                .sieve_radius()
+                .unwrap_or(desc.grain_radius.min()),
+        );
+        let m_raw = mass(desc.grain_radius.max());
+        let mut meas = Measure {
+            obs: Observables::<D2>::new(config)?,
+            sizes: FragmentDistribution::new(
+                Bins::log(m_sieve, m_raw * (1.0 + 1e-9), 12)?,
+                SizeMeasure::Mass,
+            ),
+            p99: Vec::new(),
+            pmax: Vec::new(),
+            pmean: Vec::new(),
+            contrast: Vec::new(),
+            radial: vec![0; RADIAL_BINS],
+            lower: 0,
+            events: 0,
+            inner: mill.layout.inner_radius,
+        };
+        meas.sizes.sample(&mill.sim.frame());
+        let f_start = mill.sim.breakage().fractures();
+        Ok(Self {
+            meas,
+            relax_time: mill.sim.time(),
+            f_start,
+            t_start: mill.sim.time(),
+            step_no: 0,
+            seen: f_start,
+        })
+    }
+}
+
+/// One measurement block: fracture events as they happen, a frame every `frame_every`
+/// steps, a fragment sample every `sizes_every` frames.
+fn measure_block<I: Integrator<D2>, B: Book>(
+    mill: &mut Mill<I, B>,
+    st: &mut RunState,
+    plan: &Plan,
+    clock: &mut Clock,
+    progress: &mut impl FnMut(f64, f64, &str),
+) -> Res<()> {
+    let Some(ms) = st.measuring.as_mut() else {
+        return Err("measure_block before the measurement".into());
+    };
+    let planned = ms.relax_time + plan.proto.measure;
+    let f0 = mill.sim.breakage().fractures();
+    let (power, torque) = block(mill, plan.block_steps, &mut st.free_steps, |m, _| {
+        ms.step_no += 1;
+        let fr = m.sim.breakage().fractures();
+        if fr > ms.seen {
+            for x in m.sim.breakage().fracture_positions(ms.seen as usize) {
+                ms.meas.event(x);
+            }
+            ms.seen = fr;
+        }
+        if ms.step_no % plan.frame_every == 0 {
+            let frame = m.sim.frame();
+            ms.meas.frame(&frame);
+            if ms.meas.obs.frames() % plan.sizes_every == 0 {
+                ms.meas.sizes.sample(&frame);
+            }
+        }
+        if clock.due() {
+            progress(m.sim.time(), planned, "measure");
+        }
+        Ok(())
+    })?;
+    st.blocks.push(Block {
+        t: mill.sim.time(),
+        phase: "measure".into(),
+        fractures: mill.sim.breakage().fractures() - f0,
+        particles: mill.grain_count() as u64,
+        power,
+        torque,
+    });
+    Ok(())
+}
+
+/// Writes the task's files, `result.json` last.
+fn finish<I: Integrator<D2>, B: Book>(
+    spec: &TaskSpec,
+    desc: &BallMill,
+    mill: &Mill<I, B>,
+    st: RunState,
+    plan: &Plan,
+    dir: &Path,
+    spent: Spent,
+) -> Res<()> {
+    let Some(mut ms) = st.measuring else {
+        return Err("finish before the measurement".into());
+    };
+    let proto = &plan.proto;
+    let meas = &mut ms.meas;
+    let blocks = &st.blocks;
+    let measured = mill.sim.time() - ms.t_start;
+    let last = mill.sim.frame();
+    files::write_blocks(dir, blocks)?;
+    files::write_fields(dir, &meas.obs)?;
+    files::write_chains(dir, &meas.obs)?;
+    files::write_fragments(dir, &meas.sizes)?;
+    files::write_snapshot(dir, &last)?;
 
     let mblocks: Vec<&Block> = blocks.iter().filter(|b| b.phase == "measure").collect();
     let est =
@@ -511,23 +715,23 @@ fn drive<I: Integrator<D2>, B: Book>(
     let rows = meas.obs.statistics().rows();
     let chains: u64 = rows.iter().map(|r| r.1).sum();
     let fit = meas.obs.fit();
-    let fractures = mill.sim.breakage().fractures() - f_start;
+    let fractures = mill.sim.breakage().fractures() - ms.f_start;
     let mass_now = mill.sim.particles().free_mass() + mill.sim.breakage().booked_mass();
     let result = TaskResult {
         key: spec.key(),
         spec: spec.clone(),
-        drum_radius: m,
+        drum_radius: desc.drum_radius,
         inner_radius: mill.layout.inner_radius,
         critical_speed: mill.layout.critical_speed,
         omega: mill.layout.omega,
         grains_initial: mill.layout.grains.len() as u64,
         wall_particles: mill.layout.wall_particles() as u64,
         fill: mill.layout.fill,
-        dt,
+        dt: mill.sim.dt(),
         breakage: mill.sim.breakage().sieve_radius().is_some(),
-        relax_time,
-        stationary,
-        stationarity_z: verdict_z,
+        relax_time: ms.relax_time,
+        stationary: st.stationary,
+        stationarity_z: st.verdict_z,
         measured_time: measured,
         fractures,
         fracture_rate: est(&|b| b.fractures as f64 / proto.block),
@@ -550,18 +754,22 @@ fn drive<I: Integrator<D2>, B: Book>(
         max_chain_length: meas.obs.statistics().max_length() as u64,
         chain_contrast_p99: quantile(&mut meas.contrast, 0.99),
         chain_contrast_max: meas.contrast.last().copied().unwrap_or(f64::NAN),
-        mass_error: (mass_now - mass0) / mass0,
+        mass_error: (mass_now - st.mass0) / st.mass0,
         steps: mill.sim.steps(),
-        free_particle_steps: free_steps,
+        free_particle_steps: st.free_steps,
     };
-    let cpu = thread_cpu_seconds().map(|c| c - cpu0);
-    let busy = cpu.unwrap_or(wall);
+    let busy = if spent.cpu > 0.0 {
+        spent.cpu
+    } else {
+        spent.wall
+    };
     let timing = Timing {
-        wall_seconds: wall,
-        cpu_seconds: cpu,
-        particle_steps_per_s: free_steps as f64 / busy,
+        wall_seconds: spent.wall,
+        cpu_seconds: thread_cpu_seconds().map(|_| spent.cpu),
+        particle_steps_per_s: st.free_steps as f64 / busy,
         seconds_per_sim_second: busy / mill.sim.time(),
         host_threads: std::thread::available_parallelism().map_or(1, usize::from),
+        resumes: spent.resumes,
     };
     std::fs::write(
         dir.join("timing.json"),
@@ -584,130 +792,98 @@ fn series_of(blocks: &[Block]) -> [Vec<f64>; 3] {
     ]
 }
 
-/// Numbers as Rust prints them: the shortest text that reads back to the same `f64`.
-fn num(x: f64) -> String {
-    format!("{x:?}")
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::Study;
 
-fn write_blocks(dir: &Path, blocks: &[Block]) -> Res<()> {
-    let mut s = String::from("t,phase,fractures,particles,power,torque\n");
-    for b in blocks {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{}",
-            num(b.t),
-            b.phase,
-            b.fractures,
-            b.particles,
-            num(b.power),
-            num(b.torque)
-        );
+    /// Every file of a task folder but its timing, log and progress, by name.
+    fn physics_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+        let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| {
+                let n = p.file_name().unwrap().to_string_lossy();
+                !matches!(n.as_ref(), "timing.json" | "log.txt" | "progress.json")
+            })
+            .map(|p| {
+                let bytes = std::fs::read(&p).unwrap();
+                (p.file_name().unwrap().to_string_lossy().into_owned(), bytes)
+            })
+            .collect();
+        v.sort();
+        v
     }
-    std::fs::write(dir.join("blocks.csv"), s)?;
-    Ok(())
-}
 
-/// Per cell, per frame: fracture events (whole run), sum of `P_i`, grains, grains above
-/// the Fig. 13 threshold in and outside chains.
-fn write_fields(dir: &Path, obs: &Observables<D2>) -> Res<()> {
-    let (Some(fields), Some(events)) = (obs.fields(), obs.events()) else {
-        return Ok(());
-    };
-    let grid = *events.grid();
-    let p = fields.pressure.mean_per_frame();
-    let g = fields.grains.mean_per_frame();
-    let c = fields.above_in_chain.mean_per_frame();
-    let f = fields.above_free.mean_per_frame();
-    let mut s = String::from("cell,x,y,events,pressure,grains,above_chain,above_free\n");
-    for k in 0..grid.len() {
-        let [x, y] = grid.centre(k);
-        let _ = writeln!(
-            s,
-            "{k},{},{},{},{},{},{},{}",
-            num(x),
-            num(y),
-            events.sums()[k],
-            num(p[k]),
-            num(g[k]),
-            num(c[k]),
-            num(f[k])
-        );
-    }
-    std::fs::write(dir.join("fields.csv"), s)?;
-    Ok(())
-}
-
-/// Fig. 10 (chain frequency and maximal pressure against length) and Fig. 11 (mean maximal
-/// force along chains of the profile length).
-fn write_chains(dir: &Path, obs: &Observables<D2>) -> Res<()> {
-    let mut s = String::from("length,count,mean_p_max,se_p_max\n");
-    for (l, n, mean, se) in obs.statistics().rows() {
-        let _ = writeln!(s, "{l},{n},{},{}", num(mean), num(se));
-    }
-    std::fs::write(dir.join("chains.csv"), s)?;
-    let prof = obs.profile();
-    let mut s = String::from("position,mean_max_force,se,chains\n");
-    for (k, (m, e)) in prof.mean().iter().zip(prof.std_err()).enumerate() {
-        let _ = writeln!(s, "{},{},{},{}", k + 1, num(*m), num(e), prof.chains());
-    }
-    std::fs::write(dir.join("profile.csv"), s)?;
-    Ok(())
-}
-
-/// Fig. 5: mass fraction per logarithmic mass bin, one row per sample time.
-fn write_fragments(dir: &Path, d: &FragmentDistribution) -> Res<()> {
-    let edges = d.bins().edges();
-    let mut s = String::from("time,bin,lo,hi,mass_fraction,count\n");
-    for ((t, row), counts) in d.times().iter().zip(d.rows()).zip(d.counts()) {
-        for k in 0..row.len() {
-            let _ = writeln!(
-                s,
-                "{},{k},{},{},{},{}",
-                num(*t),
-                num(edges[k]),
-                num(edges[k + 1]),
-                num(row[k]),
-                counts[k]
-            );
-        }
-    }
-    std::fs::write(dir.join("fragments.csv"), s)?;
-    Ok(())
-}
-
-/// The last frame (Figs. 4, 9): particles and particle contacts, enough to recompute the
-/// pressures and chains when drawing.
-fn write_snapshot(dir: &Path, frame: &Frame<D2>) -> Res<()> {
-    let mut s = format!("# time {}\nx,y,radius,mass,driven\n", num(frame.time));
-    for i in 0..frame.positions.len() {
-        let p = frame.positions[i];
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{}",
-            num(p.x),
-            num(p.y),
-            num(frame.radii[i]),
-            num(frame.masses[i]),
-            u8::from(frame.flags[i].is_driven())
-        );
-    }
-    std::fs::write(dir.join("snapshot_particles.csv"), s)?;
-    let mut s = String::from("a,b,nx,ny,overlap,normal_force\n");
-    for c in &frame.contacts {
-        let b = match c.b {
-            Partner::Particle(b) => b as i64,
-            Partner::Wall(w) => -1 - w as i64,
+    /// A task stopped at a checkpoint in its relaxation and again in its measurement, and
+    /// resumed each time in a fresh mill, writes the same files byte for byte as the task
+    /// run straight; a checkpoint of another spec is not used.
+    #[test]
+    fn stopped_and_resumed_task_gives_the_same_files() {
+        let spec = &Study::Smoke.tasks(false)[0];
+        let root = std::env::temp_dir().join(format!("grist-paper-resume-{}", std::process::id()));
+        let (straight, resumed) = (root.join("straight"), root.join("resumed"));
+        let _ = std::fs::remove_dir_all(&root);
+        let quiet = |_: f64, _: f64, _: &str| {};
+        let ck = |stop| Checkpointing {
+            every: 0.01,
+            stop_after_blocks: stop,
         };
-        let _ = writeln!(
-            s,
-            "{},{b},{},{},{},{}",
-            c.a,
-            num(c.normal.x),
-            num(c.normal.y),
-            num(c.overlap),
-            num(c.normal_force)
+        assert_eq!(
+            run(spec, &straight, ck(None), quiet).unwrap(),
+            Outcome::Finished
         );
+        assert!(!straight.join(resume::FILE).exists());
+        // Smoke: relaxation of 2-4 blocks of 0.01 s, then 3 measured blocks.
+        assert_eq!(
+            run(spec, &resumed, ck(Some(1)), quiet).unwrap(),
+            Outcome::Stopped
+        );
+        assert!(resumed.join(resume::FILE).exists());
+        assert_eq!(
+            run(spec, &resumed, ck(Some(5)), quiet).unwrap(),
+            Outcome::Stopped
+        );
+        assert_eq!(
+            run(spec, &resumed, ck(None), quiet).unwrap(),
+            Outcome::Finished
+        );
+        let timing: Timing =
+            serde_json::from_str(&std::fs::read_to_string(resumed.join("timing.json")).unwrap())
+                .unwrap();
+        assert_eq!(timing.resumes, 2);
+        let (a, b) = (physics_files(&straight), physics_files(&resumed));
+        assert_eq!(
+            a.iter().map(|f| &f.0).collect::<Vec<_>>(),
+            b.iter().map(|f| &f.0).collect::<Vec<_>>()
+        );
+        for (fa, fb) in a.iter().zip(&b) {
+            assert!(fa.1 == fb.1, "{} differs after resuming", fa.0);
+        }
+
+        // Another task's checkpoint in this folder: refused, the task starts again.
+        let other = &Study::Smoke.tasks(false)[1];
+        let foreign = root.join("foreign");
+        assert_eq!(
+            run(other, &foreign, ck(Some(1)), quiet).unwrap(),
+            Outcome::Stopped
+        );
+        std::fs::copy(foreign.join(resume::FILE), straight.join(resume::FILE)).unwrap();
+        let (desc, _) = mill_variant(&spec.mill).unwrap();
+        let mut mill = desc
+            .with_speed_fraction(spec.speed)
+            .with_seed(spec.seed)
+            .build_with(Gear6::new(), NoBreakage)
+            .unwrap();
+        let err = resume::load(&straight.join(resume::FILE), spec, &mut mill.sim).unwrap_err();
+        assert!(err.to_string().contains("another task"), "{err}");
+        // A corrupt one likewise.
+        let mut bytes = std::fs::read(foreign.join(resume::FILE)).unwrap();
+        let k = bytes.len() / 2;
+        bytes[k] ^= 1;
+        std::fs::write(straight.join(resume::FILE), &bytes).unwrap();
+        let err = resume::load(&straight.join(resume::FILE), spec, &mut mill.sim).unwrap_err();
+        assert!(err.to_string().contains("checksum"), "{err}");
+        let _ = std::fs::remove_dir_all(&root);
     }
-    std::fs::write(dir.join("snapshot_contacts.csv"), s)?;
-    Ok(())
 }

@@ -55,6 +55,7 @@ use super::pressure::Pressures;
 
 /// How qualifying triples are joined into chains. See the [module docs](self).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ChainTopology {
     /// Non-branching sequences of grains, straightest continuation first; a grain may be a
     /// member of several chains that cross at it. The paper's reading (default): "grains
@@ -91,6 +92,7 @@ impl ChainTopology {
 
 /// Parameters of the chain criterion.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ChainParams {
     /// Pressure threshold: every member has `P_i > threshold` (force units). Default
     /// 1000 (g cm s^-2, the paper's value).
@@ -160,6 +162,7 @@ impl ChainParams {
 
 /// The force chains of one frame. See the [module docs](self).
 #[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ForceChains {
     /// Chain index of each particle, `None` outside every chain. A grain where linear
     /// chains cross gets the lowest of their indices.
@@ -269,6 +272,7 @@ const NONE: usize = usize::MAX;
 
 /// A reusable chain finder: keeps its scratch buffers between frames.
 #[derive(Clone, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ChainFinder {
     params: ChainParams,
     cos_max: f64,

@@ -19,6 +19,7 @@ use super::pressure::Pressures;
 /// `[x0 + ix dx, x0 + (ix+1) dx) x [y0 + iy dy, y0 + (iy+1) dy)`; its flat index is
 /// `iy * nx + ix` (row 0 at the bottom).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Grid {
     /// Lower-left corner (length).
     pub origin: [f64; 2],
@@ -154,6 +155,7 @@ impl Grid {
 
 /// One accumulated field: per-cell sums over frames.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GridField {
     grid: Grid,
     sum: Vec<f64>,
@@ -248,6 +250,7 @@ impl GridField {
 /// `P_i > threshold`, split into chain members and the others (Fig. 13, bottom and top
 /// row; 3000 g cm s^-2 in the paper). Driven particles are left out.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PressureFields {
     /// Sum of `P_i` over the grains of each cell (force units), per frame.
     pub pressure: GridField,

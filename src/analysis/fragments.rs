@@ -6,6 +6,7 @@ use crate::frame::Frame;
 
 /// Bin edges (increasing), linear or logarithmic.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Bins {
     edges: Vec<f64>,
     log: bool,
@@ -120,6 +121,7 @@ fn check(lo: f64, hi: f64, n: usize, log: bool) -> Result<(), ConfigError> {
 
 /// What a fragment distribution bins particles by.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum SizeMeasure {
     /// Particle mass (mass units), as in Fig. 5.
     #[default]
@@ -132,6 +134,7 @@ pub enum SizeMeasure {
 /// frame, the mass fraction of the free (non-driven) particles whose size falls in each
 /// bin. Masses below the first or above the last edge are booked as `under` / `over`.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FragmentDistribution {
     bins: Bins,
     measure: SizeMeasure,

@@ -15,6 +15,11 @@ use super::stats::{ChainProfile, ChainStatistics, ExponentialFitter, Running};
 
 /// Settings of an [`Observables`] sampler.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct ObservablesConfig<D: Dim> {
     /// Chain criterion (threshold 1000 g cm s^-2, 150 degrees by default).
     pub chains: ChainParams,
@@ -74,6 +79,11 @@ impl<D: Dim> ObservablesConfig<D> {
 /// # Ok::<(), grist::ConfigError>(())
 /// ```
 #[derive(Clone, Debug)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Observables<D: Dim> {
     config: ObservablesConfig<D>,
     finder: ChainFinder,

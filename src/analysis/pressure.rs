@@ -5,6 +5,7 @@ use crate::frame::{Frame, Partner};
 
 /// Which contacts of a frame enter the per-particle sums.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PressureOptions {
     /// Include contacts with analytic walls ([`Partner::Wall`]). Default `true`: a grain
     /// pressed against a smooth drum wall feels that force as much as one pressed against
@@ -29,6 +30,7 @@ impl Default for PressureOptions {
 /// can carry a slightly negative (attractive) `F_N`, which then lowers `P_i` a little.
 /// The pressure has force units (g cm s^-2 in the paper's units; see its note 45).
 #[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Pressures {
     /// Local pressure `P_i = sum_j F_N,ij` (Eq. 21; force units).
     pub pressure: Vec<f64>,

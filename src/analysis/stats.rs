@@ -68,6 +68,7 @@ pub struct ExponentialFit {
 /// Accumulates pressures above a threshold for an [`ExponentialFit`], over any number of
 /// frames, without storing them.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ExponentialFitter {
     threshold: f64,
     sum_excess: f64,
@@ -117,6 +118,7 @@ impl ExponentialFitter {
 
 /// Running mean and variance (Welford), for error bars.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Running {
     n: u64,
     mean: f64,
@@ -164,6 +166,7 @@ impl Running {
 /// Chain statistics over many frames (Fig. 10): how often a chain of length `L` occurs,
 /// and the mean of the maximal pressure inside chains of length `L`.
 #[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ChainStatistics {
     /// `by_length[L]`: running statistics of `max_{i in chain} P_i` over chains of length
     /// `L` (force units); its count is the chain-length histogram.
@@ -258,6 +261,11 @@ pub fn chain_length_histogram(chains: &ForceChains) -> Vec<u64> {
 /// The quantity averaged at each position is the grain's maximal normal force
 /// ([`Pressures::max_normal_force`]).
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct ChainProfile<D: Dim> {
     length: usize,
     up: D::Vector,

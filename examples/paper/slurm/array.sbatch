@@ -7,7 +7,7 @@
 #
 # Submit from the repository root (the job runs there). PAPER_BIN overrides the binary
 # (default target/release/examples/paper, built with
-# `cargo build --release --example paper`). Each task uses one core.
+# `cargo build --release --features serde --example paper`). Each task uses one core.
 #SBATCH --job-name=grist-paper
 #SBATCH --cpus-per-task=1
 #SBATCH --output=target/paper/slurm-%A_%a.out
