@@ -1,4 +1,6 @@
-//! Frames from LAMMPS text dumps, so that the observables run on another code's output.
+//! LAMMPS files: text dumps read into frames, so that the observables run on another
+//! code's output, and data files (`read_data` / `write_data`, atom style `sphere`) read
+//! and written, so that a scene goes from LAMMPS to grist and back.
 //!
 //! - Atoms: a `dump custom` file, e.g.
 //!   `dump 1 all custom 1000 atoms.dump id type x y z vx vy vz radius mass`. Columns are
@@ -11,8 +13,46 @@
 //!   `dump 2 all local 1000 pairs.dump c_ids[1] c_ids[2] c_f`; the column names are given
 //!   in [`LocalColumns`]. Check what your pair style reports as `force` (for granular
 //!   styles, LAMMPS' `single()` decides; LIGGGHTS' `pair/gran/local` gives vectors).
+//! - Scenes: [`read_data`] / [`parse_data`] read a data file into a [`DataScene`] (ids,
+//!   types, radii, densities, positions, velocities, spins, box), [`DataScene::add_to`]
+//!   puts it into a [`crate::SimulationBuilder`]; [`DataScene::from_simulation`] and
+//!   [`write_data`] go the other way. LAMMPS's `density` column is always mass over the
+//!   *sphere* volume `4/3 pi r^3`, in 2D too; [`DataAtom::grist_density`] converts it to
+//!   the density of a grist disk of thickness `L` (`m / (pi r^2 L)`).
 //!
-//! Snapshots are matched by `ITEM: TIMESTEP`; the frame time is `timestep * dt`.
+//! Snapshots of dumps are matched by `ITEM: TIMESTEP`; the frame time is `timestep * dt`.
+//!
+//! ```
+//! use grist::io::lammps::{data_to_string, parse_data, DataScene};
+//! use grist::prelude::*;
+//! use glam::DVec2;
+//! use std::path::Path;
+//!
+//! // A 2D LAMMPS data file: one disk of diameter 0.2 cm set with `density/disc 2.5`
+//! // (mass 2.5 pi r^2), so its density column is 2.5 pi r^2 / (4/3 pi r^3) = 18.75.
+//! let text = "LAMMPS data file\n\n1 atoms\n1 atom types\n\n-1 1 xlo xhi\n-1 1 ylo yhi\n\
+//!             -0.05 0.05 zlo zhi\n\nAtoms # sphere\n\n1 1 0.2 18.75 0.5 0 0 0 0 0\n\n\
+//!             Velocities\n\n1 1.5 0 0 0 0 12.5\n";
+//! let scene = parse_data::<D2>(text, Path::new("disk.data"))?;
+//! assert_eq!(scene.atoms[0].grist_density(1.0), 2.5); // grist disks of thickness 1
+//! let builder = Simulation::<D2, _, _>::builder(PaperLaw::default(), Gear6::new());
+//! let (builder, _indices) = scene.add_to(builder, 1.0)?;
+//! let sim = builder.build()?;
+//! assert_eq!(sim.particles().pos[0], DVec2::new(0.5, 0.0));
+//! assert_eq!(sim.particles().spin[0], 12.5);
+//! // And back: the file LAMMPS reads has the same disk.
+//! let back = parse_data::<D2>(&data_to_string(&DataScene::from_simulation(&sim))?, Path::new("b"))?;
+//! assert_eq!(back.atoms[0].position, scene.atoms[0].position);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod data;
+mod data_read;
+mod data_write;
+
+pub use data::{DataAtom, DataScene, WithScene};
+pub use data_read::{parse_data, read_data};
+pub use data_write::{data_to_string, write_data};
 
 use std::collections::HashMap;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! ([`csv`]), and pictures ([`picture`]: particle snapshots, heat maps of grid fields,
 //! line and scatter plots) as SVG text and, with the default feature `png`, as PNG;
 //! [`report`] writes everything an [`crate::analysis::Observables`] sampler collected;
-//! [`lammps`] reads LAMMPS dumps into frames.
+//! [`lammps`] reads LAMMPS dumps into frames and reads and writes LAMMPS data files (scenes).
 
 pub mod csv;
 mod error;
