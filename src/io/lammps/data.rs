@@ -56,8 +56,8 @@ impl<D: Dim> DataAtom<D> {
 
     /// The grist material density (mass / length^3) that gives this atom its LAMMPS mass:
     /// `m / (pi r^2 L)` for disks of thickness `L` ([`crate::SimulationBuilder::thickness`]),
-    /// the file's density for spheres. Rounded to 12 significant digits (a relative change
-    /// below 5e-13), so that a density typed into a LAMMPS deck (`set density/disc 2.5`)
+    /// the file's density for spheres. Rounded to 14 significant digits (a relative change
+    /// of at most 5e-14), so that a density typed into a LAMMPS deck (`set density/disc 2.5`)
     /// comes back as typed and not as 2.5 plus rounding noise of the file's 17 digits.
     #[must_use]
     pub fn grist_density(&self, thickness: f64) -> f64 {
@@ -66,7 +66,7 @@ impl<D: Dim> DataAtom<D> {
         } else {
             self.mass() / D::volume(self.radius, thickness)
         };
-        round_12(rho)
+        round_14(rho)
     }
 }
 
@@ -75,12 +75,12 @@ pub(crate) fn lammps_mass(density: f64, radius: f64) -> f64 {
     density * (FOUR_PI_3 * radius * radius * radius)
 }
 
-/// The value rounded to 12 significant digits (non-finite values unchanged).
-fn round_12(x: f64) -> f64 {
+/// The value rounded to 14 significant digits (non-finite values unchanged).
+fn round_14(x: f64) -> f64 {
     if !x.is_finite() {
         return x;
     }
-    format!("{x:.11e}").parse().unwrap_or(x)
+    format!("{x:.13e}").parse().unwrap_or(x)
 }
 
 /// What [`DataScene::add_to`] returns: the builder holding the atoms and the insertion
@@ -166,10 +166,7 @@ impl<D: Dim> DataScene<D> {
         atoms.sort_by_key(|a| a.id);
         let (lo, hi) = padded_box::<D>(pos, radius);
         Self {
-            title: format!(
-                "LAMMPS data file written by grist {} (atom_style sphere)",
-                env!("CARGO_PKG_VERSION")
-            ),
+            title: "LAMMPS data file written by grist (atom_style sphere)".to_string(),
             atom_types: if atoms.iter().any(|a| a.kind == 2) {
                 2
             } else {
