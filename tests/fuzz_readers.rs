@@ -1,5 +1,5 @@
 //! A mutation fuzz loop per file reader (issue 10, section 3): LAMMPS atom and local dumps,
-//! VTK particle and contact files. Valid seeds are mutated line- and token-wise (nasty
+//! LAMMPS data files (issue 11), VTK particle and contact files. Valid seeds are mutated line- and token-wise (nasty
 //! numbers, deleted, doubled, swapped and truncated lines, flipped characters); every
 //! outcome must be a parse error or a frame that passes the readers' own checks (finite
 //! positions, radii finite and > 0, unique ids), never a panic or a hang.
@@ -9,7 +9,7 @@
 //! `tests/data/fuzz/` and must all be refused.
 
 use grist::frame::Frame;
-use grist::io::lammps::{parse_atoms, parse_local_contacts, LocalColumns};
+use grist::io::lammps::{parse_atoms, parse_data, parse_local_contacts, DataScene, LocalColumns};
 use grist::io::vtk::{contacts_to_string, parse_frame, particles_to_string};
 use grist::prelude::*;
 use grist::Dim;
@@ -88,6 +88,13 @@ const NASTY: &[&str] = &[
     "t = nan",
     "t = ",
     "#",
+    "Atoms",
+    "Atoms # sphere",
+    "Velocities",
+    "Masses",
+    "atoms",
+    "atom types",
+    "xlo xhi",
 ];
 
 #[derive(Clone, Debug)]
@@ -346,6 +353,62 @@ fn vtk_files_survive_mutation() {
                 if let Ok(f) = parse_frame::<D3>(&p, Path::new("p.vtk"), contacts) {
                     check_frame(&f)?;
                 }
+            }
+            Ok(())
+        },
+    );
+}
+
+/// What the data reader promises: atoms sorted by unique ids >= 1, types in range, radii,
+/// densities and masses finite and > 0, positions finite inside the box, and a scene the
+/// writer accepts again.
+fn check_data<D: Dim>(s: &DataScene<D>) -> Result<(), TestCaseError> {
+    for w in s.atoms.windows(2) {
+        prop_assert!(w[0].id < w[1].id, "ids sorted and unique");
+    }
+    for a in &s.atoms {
+        prop_assert!(a.id >= 1 && (1..=s.atom_types).contains(&a.kind));
+        prop_assert!(
+            a.radius.is_finite() && a.radius > 0.0,
+            "radius {}",
+            a.radius
+        );
+        prop_assert!(a.mass().is_finite() && a.mass() > 0.0, "mass {}", a.mass());
+        prop_assert!(a.position.is_finite() && a.velocity.is_finite() && a.spin.is_finite());
+        for k in 0..D::N {
+            let c = a.position.component(k);
+            prop_assert!(s.lo[k] <= c && c <= s.hi[k], "inside the box");
+        }
+    }
+    prop_assert!(
+        grist::io::lammps::data_to_string(s).is_ok(),
+        "writer refuses the scene"
+    );
+    Ok(())
+}
+
+#[test]
+fn lammps_data_survives_mutation() {
+    let seed = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lammps/small_3d.data"),
+    )
+    .unwrap();
+    assert_eq!(
+        parse_data::<D3>(&seed, Path::new("s")).unwrap().atoms.len(),
+        5
+    );
+    run_bounded(
+        "lammps data",
+        3000,
+        prop::collection::vec(mutation(), 1..6),
+        move |ms| {
+            let text = mutate(&seed, &ms);
+            let path = Path::new("fuzz.data");
+            if let Ok(s) = parse_data::<D2>(&text, path) {
+                check_data(&s)?;
+            }
+            if let Ok(s) = parse_data::<D3>(&text, path) {
+                check_data(&s)?;
             }
             Ok(())
         },
