@@ -30,6 +30,8 @@ pub const DT_PREP: f64 = 1.0e-5;
 pub const SKIN: f64 = 0.02;
 /// Seed of the radii.
 pub const SEED: u64 = 12345;
+/// Disk density (g / cm^3 at thickness 1 cm: `set density/disc 2.5` of `params.in`).
+pub const DENSITY: f64 = 2.5;
 
 /// The production contact law: the paper's parameters with `F_N >= 0` (LAMMPS
 /// `gran/hooke ... limit_damping`).
@@ -71,6 +73,8 @@ pub struct Scene {
     pub planes: Vec<Plane<D2>>,
     /// Angular speed of the drum (rad / s).
     pub omega: f64,
+    /// Density of the mobile disks (g / cm^3, disks of thickness 1 cm).
+    pub density: f64,
 }
 
 /// Parameters of the drum of `n` mobile disks (`params.in`).
@@ -176,6 +180,7 @@ pub fn drum_initial(n: usize) -> Result<Scene, String> {
         wall_disks,
         planes: Vec::new(),
         omega: geo.omega,
+        density: DENSITY,
     })
 }
 
@@ -214,6 +219,7 @@ pub fn box_initial(n: usize) -> Scene {
         wall_disks: Vec::new(),
         planes,
         omega: 0.0,
+        density: DENSITY,
     }
 }
 
@@ -231,6 +237,7 @@ pub fn build<L: ContactLaw<D2>, I: Integrator<D2>>(
 ) -> Result<Simulation<D2, L, I>, grist::ConfigError> {
     let mut b = Simulation::<D2, _, _>::builder(law, integrator)
         .gravity(DVec2::new(0.0, -G))
+        .density(scene.density)
         .dt(dt)
         .skin(SKIN)
         .allow_initial_overlap(true);
@@ -294,6 +301,7 @@ pub fn capture<L: ContactLaw<D2>, I: Integrator<D2>>(
         wall_disks,
         planes: template.planes.clone(),
         omega: template.omega,
+        density: template.density,
     }
 }
 
@@ -335,74 +343,49 @@ pub fn settle(scene: &Scene, mut progress: impl FnMut(&str, u64)) -> Result<Scen
     Ok(out)
 }
 
-/// Reads a settled drum written by LAMMPS `write_data` (atom style sphere: `id type
-/// diameter density x y z ...`, velocities `id vx vy vz wx wy wz`); type 1 = mobile,
-/// type 2 = wall disk.
+/// Reads a settled drum written by LAMMPS `write_data` with `grist::io::lammps::read_data`
+/// (atom style sphere); type 1 = mobile, type 2 = wall disk. The mobile disks' density is
+/// the file's (disks of thickness 1 cm, `DataAtom::grist_density`) and must be one value.
 ///
 /// # Errors
-/// When the file cannot be read or parsed.
+/// When the file cannot be read or parsed, or the mobile disks' densities differ.
 pub fn read_lammps_data(path: &str, omega: f64) -> Result<Scene, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    let mut section = "";
-    let mut atoms: Vec<(u64, u32, f64, DVec2)> = Vec::new();
-    let mut vels: std::collections::BTreeMap<u64, (DVec2, f64)> = Default::default();
-    for line in text.lines() {
-        let line = line.split('#').next().unwrap_or("").trim();
-        if line.is_empty() {
-            continue;
-        }
-        if line.starts_with(|c: char| c.is_ascii_alphabetic()) {
-            section = if line.starts_with("Atoms") {
-                "atoms"
-            } else if line.starts_with("Velocities") {
-                "vel"
-            } else {
-                ""
-            };
-            continue;
-        }
-        if section.is_empty() {
-            continue;
-        }
-        let f: Vec<f64> = line
-            .split_whitespace()
-            .map(str::parse::<f64>)
-            .collect::<Result<_, _>>()
-            .map_err(|e| format!("{path}: {e} in `{line}`"))?;
-        match section {
-            "atoms" if f.len() >= 7 => {
-                atoms.push((f[0] as u64, f[1] as u32, 0.5 * f[2], DVec2::new(f[4], f[5])));
-            }
-            "vel" if f.len() >= 7 => {
-                vels.insert(f[0] as u64, (DVec2::new(f[1], f[2]), f[6]));
-            }
-            _ => {}
-        }
-    }
-    if atoms.is_empty() {
-        return Err(format!("{path}: no Atoms section"));
-    }
-    atoms.sort_by_key(|a| a.0);
+    let data = grist::io::lammps::read_data::<D2>(path).map_err(|e| e.to_string())?;
     let mut disks = Vec::new();
     let mut wall_disks = Vec::new();
-    for (id, ty, radius, pos) in atoms {
-        if ty == 2 {
-            wall_disks.push(pos);
-        } else {
-            let (vel, spin) = vels.get(&id).copied().unwrap_or((DVec2::ZERO, 0.0));
-            disks.push(Disk {
-                pos,
-                vel,
-                spin,
-                radius,
-            });
+    let mut density: Option<f64> = None;
+    for a in &data.atoms {
+        if a.kind == 2 {
+            wall_disks.push(a.position);
+            continue;
         }
+        let rho = a.grist_density(1.0);
+        match density {
+            Some(d) if d != rho => {
+                return Err(format!(
+                    "{path}: mobile disks of densities {d} and {rho} (atom {}): this scene \
+                     holds one density",
+                    a.id
+                ))
+            }
+            _ => density = Some(rho),
+        }
+        disks.push(Disk {
+            pos: a.position,
+            vel: a.velocity,
+            spin: a.spin,
+            radius: a.radius,
+        });
+    }
+    if data.atoms.is_empty() {
+        return Err(format!("{path}: no atoms"));
     }
     Ok(Scene {
         disks,
         wall_disks,
         planes: Vec::new(),
         omega,
+        density: density.unwrap_or(DENSITY),
     })
 }
 
