@@ -109,7 +109,7 @@ fn scene_2d() -> Simulation<D2, PaperLaw, Gear6<D2>> {
     let (b, steel) = b.material(7.85);
     b.particle(
         ParticleSpec::new(DVec2::new(0.123_456_789_012_345_6, -1.0 / 3.0), 0.1)
-            .with_velocity(DVec2::new(1e-7, -2.718_281_828_459_045))
+            .with_velocity(DVec2::new(1e-7, -std::f64::consts::E))
             .with_spin(std::f64::consts::E),
     )
     .particle(
@@ -131,7 +131,7 @@ fn scene_3d() -> Simulation<D3, PaperLaw, Gear6<D3>> {
             DVec3::new(0.123_456_789_012_345_6, -1.0 / 3.0, 2.0 / 7.0),
             0.1,
         )
-        .with_velocity(DVec3::new(1e-7, -2.718_281_828_459_045, 5e20))
+        .with_velocity(DVec3::new(1e-7, -std::f64::consts::E, 5e20))
         .with_spin(DVec3::new(1.0 / 3.0, -0.0, 1e-12)),
     )
     .particle(
@@ -413,7 +413,8 @@ fn every_bad_field_is_a_named_error_with_its_line() {
 fn writer_refuses_what_lammps_would_not_read() {
     let good = DataScene::from_simulation(&scene_2d());
     assert!(data_to_string(&good).is_ok());
-    let cases: Vec<(Box<dyn Fn(&mut DataScene<D2>)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut DataScene<D2>)>;
+    let cases: Vec<(Edit, &str)> = vec![
         (
             Box::new(|s| s.atoms[0].position.x = f64::NAN),
             "outside the box",
