@@ -40,7 +40,10 @@ pub enum ConfigError {
         overlap: f64,
     },
     /// The time step exceeds the stability bound of the integrator on the stiffest contact.
-    #[error("time step dt = {dt} s exceeds the stability limit {limit} s ({reason})")]
+    #[error(
+        "time step dt = {dt} s exceeds the stability limit {limit} s ({reason}{})",
+        .contact.map_or(String::new(), |c| format!(", set by {c}"))
+    )]
     TimeStepTooLarge {
         /// Requested time step.
         dt: f64,
@@ -48,6 +51,10 @@ pub enum ConfigError {
         limit: f64,
         /// Which constraint set the limit.
         reason: &'static str,
+        /// The contact whose effective mass sets the limit, when the limit depends on one
+        /// (the spring and normal dashpot bounds; `None` for the tangential dashpot and the
+        /// boundary-speed bounds).
+        contact: Option<crate::sim::LimitingContact>,
     },
     /// The scene has no particles where some are needed.
     #[error("the scene is empty: {what}")]

@@ -80,6 +80,15 @@ pub trait Breakage<D: Dim>: Sized + Send + Sync + std::fmt::Debug {
         None
     }
 
+    /// Whether the model may put particles into the scene (fragments, feed). A model that
+    /// may and states no [`Self::min_radius`] makes the time step assume a pair of two
+    /// copies of the lightest free particle (`m_eff = m_min / 2`), since its fragments'
+    /// masses are unknown. Default `true`; [`NoBreakage`] returns `false`.
+    #[inline]
+    fn may_insert(&self) -> bool {
+        true
+    }
+
     /// Checks the model against the scene at [`SimulationBuilder::build`](crate::SimulationBuilder::build)
     /// time: `materials` is the number of materials the scene defines (a model that
     /// inserts particles of a material must find it there).
@@ -110,4 +119,8 @@ pub struct NoBreakage;
 
 impl<D: Dim> Breakage<D> for NoBreakage {
     type PairState = ();
+    #[inline]
+    fn may_insert(&self) -> bool {
+        false
+    }
 }

@@ -165,6 +165,13 @@ impl<D: Dim> ContactLaw<D> for CundallStrack {
         Some(self.mu)
     }
 
+    /// `[gamma_n, (1 + 1 / INERTIA_FACTOR) gamma_t]`: the normal dashpot, and the
+    /// tangential dashpot on the slip mode (3 `gamma_t` for disks, 3.5 `gamma_t` for
+    /// spheres), as [`super::PaperLaw`].
+    fn damping_rates(&self) -> [f64; 2] {
+        [self.gamma_n, (1.0 + 1.0 / D::INERTIA_FACTOR) * self.gamma_t]
+    }
+
     fn validate(&self) -> Result<(), ConfigError> {
         positive("stiffness", self.stiffness)?;
         non_negative("tangential_stiffness", self.tangential_stiffness)?;

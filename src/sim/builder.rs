@@ -447,6 +447,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
                 dt,
                 limit,
                 reason: bound.reason(),
+                contact: bound.contact(&sim),
             });
         }
         sim.dt = dt;

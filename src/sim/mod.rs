@@ -27,6 +27,7 @@ mod owned;
 
 pub use builder::{SimulationBuilder, DEFAULT_MAX_DT_REDUCTION, DEFAULT_STEPS_PER_CONTACT};
 
+
 use crate::boundary::{DrivenGroup, WallShape};
 use crate::breakage::{Breakage, NoBreakage};
 use crate::contact::{
@@ -55,6 +56,47 @@ pub struct WallContact<H, S> {
     pub normal_force: f64,
     /// Stable id of the particle.
     pub id: ParticleId,
+}
+
+/// The contact whose effective mass sets the contact part of the time-step bound
+/// ([`Simulation::limiting_contact`], named by [`ConfigError::TimeStepTooLarge`]): the
+/// lightest contact the scene can form. Walls and driven particles have infinite mass, so a
+/// free particle on one has `m_eff = m`; two free particles have `m_a m_b / (m_a + m_b)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum LimitingContact {
+    /// The two lightest free particles (ids), `m_eff = m_a m_b / (m_a + m_b)`.
+    Pair(ParticleId, ParticleId),
+    /// The only free particle (id) on a wall or a driven particle, `m_eff = m`.
+    Wall(ParticleId),
+    /// Two particles of the smallest radius (length) the scene declared
+    /// ([`SimulationBuilder::min_radius`] or [`Breakage::min_radius`]) at the lowest
+    /// density, `m_eff = m_r / 2`.
+    SmallestRadius(f64),
+    /// Two copies of the lightest free particle (id), `m_eff = m / 2`: the breakage model
+    /// may insert particles ([`Breakage::may_insert`]) and states no smallest radius.
+    UnstatedFragments(ParticleId),
+    /// No free particle: no contact bounds the time step.
+    None,
+}
+
+impl std::fmt::Display for LimitingContact {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Pair(a, b) => write!(f, "pair {}-{}", a.0, b.0),
+            Self::Wall(i) => write!(f, "particle {} on a wall", i.0),
+            Self::SmallestRadius(r) => write!(
+                f,
+                "two particles of the smallest declared radius {r} (min_radius or breakage model)"
+            ),
+            Self::UnstatedFragments(i) => write!(
+                f,
+                "two copies of particle {} (the breakage model states no smallest fragment)",
+                i.0
+            ),
+            Self::None => write!(f, "no free particle"),
+        }
+    }
 }
 
 /// A DEM simulation generic over dimension `D`, contact law `L`, integrator `I` and
@@ -251,51 +293,66 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
 
     // ---------------------------------------------------------------- time step
 
-    /// Smallest effective mass a contact of this scene can have: the pair of the two
-    /// lightest free particles, `m_a m_b / (m_a + m_b)` (`m_min / 2` for equal masses, and
-    /// always with the [`SimulationBuilder::min_radius`] hint, which also covers fragments
-    /// and insertions: two particles of that radius); `m_min` when the scene holds a single
-    /// free particle and no hint, whose only contacts are with walls and driven particles
-    /// (infinite mass). Free-free pairs lighter than that cannot occur.
-    fn lightest_contact_mass(&self) -> f64 {
+    /// Smallest effective mass a contact of this scene can have, and the contact that has
+    /// it ([`LimitingContact`]). Wall partners (planes, cylinders, driven particles) have
+    /// infinite mass, so a free particle on a wall has `m_eff = m`; a free pair has
+    /// `m_a m_b / (m_a + m_b)`, smallest for the two lightest free particles:
+    ///
+    /// - two or more free particles: the pair of the two lightest;
+    /// - a single free particle: that particle on a wall;
+    /// - with the [`SimulationBuilder::min_radius`] hint or a breakage model's
+    ///   [`Breakage::min_radius`] (fragments, insertions): also two particles of that radius
+    ///   at the lowest density, whichever is lighter;
+    /// - a breakage model that may insert particles ([`Breakage::may_insert`]) but states no
+    ///   smallest radius: two copies of the lightest free particle (`m_min / 2`), as the scene
+    ///   cannot know how light its fragments will be.
+    ///
+    /// `None` for a scene without free particles.
+    fn lightest_contact(&self) -> Option<(f64, LimitingContact)> {
         let p = &self.particles;
-        let rho_min = self.densities.iter().copied().fold(f64::INFINITY, f64::min);
-        let hint = self
-            .min_radius_hint
-            .map_or(f64::INFINITY, |r| rho_min * D::volume(r, self.thickness));
-        // The two lightest free masses.
-        let (mut a, mut b) = (f64::INFINITY, f64::INFINITY);
-        for i in 0..p.len() {
-            if !p.flags[i].is_driven() {
-                let m = p.mass[i];
-                if m < a {
-                    (a, b) = (m, a);
-                } else if m < b {
-                    b = m;
-                }
+        // The two lightest free particles (dense indices).
+        let (mut a, mut b): (Option<usize>, Option<usize>) = (None, None);
+        for i in (0..p.len()).filter(|&i| !p.flags[i].is_driven()) {
+            if a.map_or(true, |k| p.mass[i] < p.mass[k]) {
+                (a, b) = (Some(i), a);
+            } else if b.map_or(true, |k| p.mass[i] < p.mass[k]) {
+                b = Some(i);
             }
         }
-        let pair = |x: f64, y: f64| {
-            if y.is_finite() {
-                x * y / (x + y)
-            } else {
-                x
-            }
+        let reduced = |x: f64, y: f64| x * y / (x + y);
+        let mut best = match (a, b) {
+            (Some(i), Some(j)) => (
+                reduced(p.mass[i], p.mass[j]),
+                LimitingContact::Pair(p.id[i], p.id[j]),
+            ),
+            (Some(i), None) => (p.mass[i], LimitingContact::Wall(p.id[i])),
+            _ => (f64::INFINITY, LimitingContact::None),
         };
-        if hint.is_finite() {
-            // Two particles of the hinted radius.
-            pair(a, b).min(0.5 * hint)
-        } else if a.is_finite() {
-            pair(a, b)
-        } else {
-            f64::INFINITY
+        if let Some(r) = self.min_radius_hint {
+            let rho_min = self.densities.iter().copied().fold(f64::INFINITY, f64::min);
+            let m = 0.5 * (rho_min * D::volume(r, self.thickness));
+            if m < best.0 {
+                best = (m, LimitingContact::SmallestRadius(r));
+            }
+        } else if let (Some(i), true) = (a, self.breakage.may_insert()) {
+            if 0.5 * p.mass[i] < best.0 {
+                best = (0.5 * p.mass[i], LimitingContact::UnstatedFragments(p.id[i]));
+            }
         }
+        best.0.is_finite().then_some(best)
     }
 
     /// Time scales of the stiffest contact the scene can have.
     pub(crate) fn stiffest(&self) -> Option<crate::contact::ContactTimescale> {
-        let m = self.lightest_contact_mass();
-        m.is_finite().then(|| self.law.timescale(m))
+        self.lightest_contact().map(|(m, _)| self.law.timescale(m))
+    }
+
+    /// The contact whose effective mass sets the contact part of
+    /// [`Self::stability_limit`] (the lightest contact the scene can form; see
+    /// [`LimitingContact`]). [`LimitingContact::None`] for a scene without free particles.
+    #[must_use]
+    pub fn limiting_contact(&self) -> LimitingContact {
+        self.lightest_contact().map_or(LimitingContact::None, |(_, c)| c)
     }
 
     fn check_damping(&self) -> Result<(), ConfigError> {
@@ -400,6 +457,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 dt,
                 limit,
                 reason: bound.reason(),
+                contact: bound.contact(self),
             });
         }
         self.integrator.on_dt_change(self.dt, dt);
@@ -1121,6 +1179,14 @@ impl Bound {
             Self::GammaT => "integrator stability of the tangential dashpot (gamma_t)",
             Self::Boundary => "boundary speed: at most a tenth of the smallest radius per step",
         }
+    }
+    /// The contact that sets the bound, for the bounds that depend on a contact's mass
+    /// (the spring, alone or with the normal dashpot); `None` for the others.
+    pub(crate) fn contact<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>>(
+        self,
+        sim: &Simulation<D, L, I, B>,
+    ) -> Option<LimitingContact> {
+        matches!(self, Self::Spring | Self::GammaN).then(|| sim.limiting_contact())
     }
     /// The cause of [`ConfigError::TimeStepCollapsed`].
     pub(crate) fn cause(self) -> &'static str {
