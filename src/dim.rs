@@ -179,6 +179,35 @@ pub trait Dim:
     fn fallback_normal() -> Self::Vector;
     /// Unit vector along axis `k`.
     fn unit(k: usize) -> Self::Vector;
+    /// The z component of an angular quantity (spin in rad / time, torque, rotation
+    /// angle): the scalar itself in 2D, `w.z` in 3D. The plane of a 2D scene is the 3D
+    /// scene's `z = 0` plane, so this is the in-plane rotation in both.
+    ///
+    /// ```
+    /// use grist::{Dim, D2, D3};
+    /// use glam::DVec3;
+    /// assert_eq!(D2::spin_z(2.5), 2.5);
+    /// assert_eq!(D3::spin_z(DVec3::new(1.0, 2.0, 2.5)), 2.5);
+    /// ```
+    #[inline]
+    fn spin_z(w: Self::Angular) -> f64 {
+        w.component(Self::Angular::COMPONENTS - 1)
+    }
+    /// An angular quantity about z of magnitude `w` (rad / time for a spin): `w` in 2D,
+    /// `(0, 0, w)` in 3D; the inverse of [`Dim::spin_z`] for a rotation about z.
+    ///
+    /// ```
+    /// use grist::{Dim, D2, D3};
+    /// use glam::DVec3;
+    /// assert_eq!(D2::angular_z(-3.0), -3.0);
+    /// assert_eq!(D3::angular_z(-3.0), DVec3::new(0.0, 0.0, -3.0));
+    /// ```
+    #[inline]
+    fn angular_z(w: f64) -> Self::Angular {
+        let mut c = [0.0; 3];
+        c[Self::Angular::COMPONENTS - 1] = w;
+        Self::Angular::from_components(&c[..Self::Angular::COMPONENTS])
+    }
     /// The part of `v` perpendicular to the unit `normal`: `v - (v . n) n`. In 2D it is
     /// computed as `t (v . t)` on the tangent `t = perp(normal)` (the same vector, fewer
     /// operations).

@@ -43,21 +43,29 @@ pub mod sim;
 #[cfg(feature = "testing")]
 pub mod testing;
 
-pub use boundary::{Cylinder, Motion, Plane, Wall, WallShape};
+pub use boundary::{Cylinder, DrivenGroupId, Motion, Plane, Wall, WallShape, WallTouch};
 pub use breakage::{Breakage, NoBreakage};
 pub use contact::{
-    ContactForce, ContactGeometry, ContactLaw, CundallStrack, LeverArm, NormalMode, PaperLaw,
+    ContactForce, ContactGeometry, ContactLaw, CundallStrack, Hertz, HertzDisk, HertzMindlin,
+    LeverArm, NormalMode, PaperLaw,
 };
 pub use dim::{Dim, VectorOps, D2, D3};
 pub use error::{ConfigError, Error, StepError};
-pub use frame::Frame;
+pub use frame::{Frame, FrameContact, Partner};
 pub use integrate::{Gear6, Integrator, SymplecticEuler, VelocityVerlet};
 pub use particles::{Flags, Kind, ParticleId, ParticleSpec, Particles, MAX_PARTICLES};
-pub use sim::{Simulation, SimulationBuilder};
+pub use sim::{LimitingContact, Simulation, SimulationBuilder};
 
-/// Everything a scene script needs.
+/// Everything a scene script needs: the scene's parts, custom walls ([`Wall`],
+/// [`WallTouch`]), frames built by hand ([`Frame`], [`FrameContact`], [`Partner`]) and the
+/// analysis of section 5 (pressures, force chains, coordination numbers).
 pub mod prelude {
-    pub use crate::boundary::{Cylinder, Motion, Plane, Wall, WallShape};
+    pub use crate::analysis::{
+        ChainParams, ChainTopology, Coordination, ForceChains, PressureOptions, Pressures,
+    };
+    pub use crate::boundary::{
+        Cylinder, DrivenGroupId, Motion, Plane, PowerMeter, Wall, WallShape, WallTouch,
+    };
     pub use crate::breakage::{Breakage, NoBreakage};
     pub use crate::contact::{
         ContactForce, ContactGeometry, ContactLaw, ContactTimescale, CundallStrack, Hertz,
@@ -65,6 +73,7 @@ pub mod prelude {
     };
     pub use crate::dim::{Dim, VectorOps, D2, D3};
     pub use crate::error::{ConfigError, Error, StepError};
+    pub use crate::frame::{Frame, FrameContact, Partner};
     pub use crate::integrate::{Gear6, Integrator, SymplecticEuler, VelocityVerlet};
     pub use crate::particles::{ParticleId, ParticleSpec};
     pub use crate::sim::Simulation;

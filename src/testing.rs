@@ -27,13 +27,16 @@
 //!   whole two-body contact, at any incidence angle (friction that injects energy at
 //!   grazing impacts is a known bug class).
 //!
+//! Running: [`deterministic_runner`] gives a proptest runner with a fixed seed and no
+//! failure-persistence files, and proptest itself is re-exported ([`proptest`]), so the
+//! kit works without a direct proptest dependency or knowing its runner configuration.
+//!
 //! # Examples
 //! A user's law (a Hookean spring with a linear dashpot and capped viscous friction) goes
 //! through the kit:
 //! ```
 //! use grist::prelude::*;
 //! use grist::testing::*;
-//! use proptest::test_runner::{Config, TestRunner};
 //!
 //! #[derive(Clone, Debug)]
 //! struct MyLaw { k: f64, damping: f64, mu: f64 }
@@ -62,7 +65,8 @@
 //! }
 //!
 //! let law = MyLaw { k: 8.0e6, damping: 500.0, mu: 0.4 };
-//! let mut runner = TestRunner::new(Config { cases: 32, ..Config::default() });
+//! // 32 cases from seed 7: the same cases on every run and machine, no persistence files.
+//! let mut runner = deterministic_runner(32, 7);
 //! runner.run(&(touching_pair::<D2>(Scales::default()), rigid_motion::<D2>()), |(c, m)| {
 //!     check_coulomb_cap(&law, &c)?;
 //!     check_action_reaction(&law, &c)?;
@@ -73,7 +77,7 @@
 //! runner.run(&separated_pair::<D3>(Scales::default()), |c| {
 //!     check_zero_force_without_overlap(&law, &c)
 //! }).unwrap();
-//! let mut runner = TestRunner::new(Config { cases: 8, ..Config::default() });
+//! let mut runner = deterministic_runner(8, 7);
 //! runner.run(&impact::<D2>(Scales::default()), |i| check_energy_over_contact(&law, &i, 1e-6))
 //!     .unwrap();
 //! ```
@@ -85,7 +89,27 @@ use crate::integrate::{SymplecticEuler, VelocityVerlet};
 use crate::particles::ParticleSpec;
 use crate::sim::Simulation;
 use proptest::prelude::*;
-use proptest::test_runner::TestCaseError;
+use proptest::test_runner::{Config, RngSeed};
+
+/// proptest, re-exported: the kit's strategies and errors are its types, so a user can
+/// write `grist::testing::proptest::...` without depending on it directly.
+pub use proptest;
+pub use proptest::test_runner::{TestCaseError, TestRunner};
+
+/// A proptest runner for `cases` cases drawn from the fixed seed `seed`, with no
+/// failure-persistence files: the same cases on every run and machine (a failure prints
+/// the shrunk case; rerunning reproduces it). Equivalent to
+/// `TestRunner::new(Config { cases, failure_persistence: None,
+/// rng_seed: RngSeed::Fixed(seed), ..Config::default() })`.
+#[must_use]
+pub fn deterministic_runner(cases: u32, seed: u64) -> TestRunner {
+    TestRunner::new(Config {
+        cases,
+        failure_persistence: None,
+        rng_seed: RngSeed::Fixed(seed),
+        ..Config::default()
+    })
+}
 
 /// Ranges of the generated configurations (paper's CGS units by default).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -25,6 +25,7 @@
 //! the tables.
 mod common;
 
+use common::Partner;
 use common::*;
 use grist::prelude::*;
 

@@ -9,6 +9,7 @@
 //! `cargo test --release --all-features --test hertz -- --nocapture` prints the tables.
 mod common;
 
+use common::Partner;
 use common::*;
 use grist::contact::Hertz;
 use grist::prelude::*;

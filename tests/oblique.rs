@@ -22,6 +22,7 @@
 //! this holds from about 75 degrees for the R = 0.1 cm disk and 83 degrees for the sphere.
 mod common;
 
+use common::Partner;
 use common::*;
 use glam::{DVec2, DVec3};
 use grist::contact::closed_form;

@@ -253,3 +253,30 @@ fn unloading_check_catches_the_zeroing_reset() {
         }));
     }
 }
+
+/// Expected: `deterministic_runner(cases, seed)` runs exactly `cases` cases, the same ones
+/// for the same seed (bit for bit) and other ones for another seed; the re-exported
+/// proptest is the one the kit's strategies use (`grist::testing::proptest`).
+#[test]
+fn deterministic_runner_repeats_its_cases() {
+    use grist::testing::proptest::strategy::Strategy as _;
+    use std::sync::{Arc, Mutex};
+    let draw = |seed: u64| {
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        let sink = Arc::clone(&seen);
+        let mut runner = grist::testing::deterministic_runner(16, seed);
+        let strategy = touching_pair::<D2>(Scales::default()).prop_map(|c| c.pos.1.x.to_bits());
+        runner
+            .run(&strategy, move |bits| {
+                sink.lock().unwrap().push(bits);
+                Ok(())
+            })
+            .unwrap();
+        let v = seen.lock().unwrap().clone();
+        v
+    };
+    let (a, b, c) = (draw(11), draw(11), draw(12));
+    assert_eq!(a.len(), 16);
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+}

@@ -128,6 +128,12 @@ impl ChainParams {
         self.min_angle_deg = deg;
         self
     }
+    /// Sets whether driven particles (rim, lifters) may be chain members (default `false`).
+    #[must_use]
+    pub fn with_include_driven(mut self, include: bool) -> Self {
+        self.include_driven = include;
+        self
+    }
     /// Sets how triples are joined into chains.
     #[must_use]
     pub fn with_topology(mut self, topology: ChainTopology) -> Self {

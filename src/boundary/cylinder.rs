@@ -4,16 +4,6 @@ use super::{Wall, WallTouch};
 use crate::dim::{Dim, VectorOps};
 use crate::error::{non_negative, positive, ConfigError};
 
-/// The unit z axis as a `D::Angular` (`1.0` about z in 2D, `(0, 0, 1)` in 3D).
-#[inline]
-fn z_axis<D: Dim>() -> D::Angular {
-    if D::Angular::COMPONENTS == 1 {
-        D::Angular::from_components(&[1.0])
-    } else {
-        D::Angular::from_components(&[0.0, 0.0, 1.0])
-    }
-}
-
 /// The inside of a cylinder of `radius` about `axis` through `centre` (in 2D: the inside of
 /// a circle), rotating about its axis with angular speed `omega` (rad / time, counter-clockwise
 /// about `axis` positive), ramped up linearly from 0 over `ramp` exactly like
@@ -85,7 +75,7 @@ impl<D: Dim> Cylinder<D> {
         }
         Ok(Self {
             centre,
-            axis: z_axis::<D>(),
+            axis: D::angular_z(1.0),
             radius,
             omega: 0.0,
             ramp: 0.0,

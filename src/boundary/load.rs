@@ -16,6 +16,8 @@
 //! from the stored wall contacts with the scene's law (and breakage hook), without changing
 //! any history.
 
+use super::DrivenGroupId;
+use crate::analysis::{BlockAverage, BlockEstimate};
 use crate::breakage::Breakage;
 use crate::contact::{wall_geometry, ContactLaw};
 use crate::dim::{Dim, VectorOps};
@@ -57,8 +59,9 @@ impl<D: Dim> std::ops::Add for Load<D> {
     }
 }
 
-/// Load ([`Load`]) the grains put on driven group `group` (index into
-/// [`Simulation::driven_groups`]), torque about `centre`. `None` for an unknown group.
+/// Load ([`Load`]) the grains put on driven group `group` (its [`DrivenGroupId`] from
+/// [`SimulationBuilder::push_driven_group`](crate::SimulationBuilder::push_driven_group),
+/// or its index into [`Simulation::driven_groups`]), torque about `centre`. `None` for an unknown group.
 ///
 /// # Examples
 /// A disk resting on a fixed rigid bar of driven disks loads it with its weight.
@@ -72,12 +75,10 @@ impl<D: Dim> std::ops::Add for Load<D> {
 /// let bar: Vec<usize> = (0..5)
 ///     .map(|k| b.push_particle(ParticleSpec::new(DVec2::new(0.2 * k as f64 - 0.4, 0.0), 0.1)))
 ///     .collect();
-/// let mut sim = b
-///     .driven_group(bar, Motion::Fixed)
-///     .particle(ParticleSpec::new(DVec2::new(0.3, 0.2), 0.1))
-///     .build()?;
+/// let bar = b.push_driven_group(bar, Motion::Fixed);
+/// let mut sim = b.particle(ParticleSpec::new(DVec2::new(0.3, 0.2), 0.1)).build()?;
 /// sim.run_for(0.1)?;
-/// let load = group_load(&sim, 0, DVec2::ZERO).unwrap();
+/// let load = group_load(&sim, bar, DVec2::ZERO).unwrap();
 /// let w = sim.particles().mass[5] * 981.0;
 /// assert!((load.force.y + w).abs() < 1e-3 * w); // pushed down by the weight
 /// assert!((load.torque + 0.3 * w).abs() < 1e-2 * 0.3 * w); // x F_y about the origin
@@ -87,10 +88,10 @@ impl<D: Dim> std::ops::Add for Load<D> {
 #[must_use]
 pub fn group_load<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>>(
     sim: &Simulation<D, L, I, B>,
-    group: usize,
+    group: impl Into<DrivenGroupId>,
     centre: D::Vector,
 ) -> Option<Load<D>> {
-    let g = sim.driven_groups().get(group)?;
+    let g = sim.driven_groups().get(group.into().0)?;
     let p = sim.particles();
     let mut load = Load::<D>::default();
     for id in &g.members {
@@ -177,7 +178,7 @@ pub struct LoadSample<D: Dim> {
 /// ```
 #[derive(Clone, Debug)]
 pub struct PowerMeter<D: Dim> {
-    groups: Vec<usize>,
+    groups: Vec<DrivenGroupId>,
     walls: Vec<usize>,
     centre: D::Vector,
     start: f64,
@@ -188,7 +189,12 @@ pub struct PowerMeter<D: Dim> {
     keep_series: bool,
     stride: u64,
     booked: u64,
+    power_blocks: BlockAverage,
 }
+
+/// Default of [`PowerMeter::with_block_samples`]: booked samples per block of the power's
+/// standard error.
+pub const DEFAULT_POWER_BLOCK_SAMPLES: u64 = 1000;
 
 impl<D: Dim> PowerMeter<D> {
     /// A meter with torques about `centre`, averaging from time `start`; add boundaries with
@@ -207,12 +213,13 @@ impl<D: Dim> PowerMeter<D> {
             keep_series: true,
             stride: 1,
             booked: 0,
+            power_blocks: BlockAverage::new(DEFAULT_POWER_BLOCK_SAMPLES),
         }
     }
-    /// Adds driven group `g`.
+    /// Adds driven group `g` (a [`DrivenGroupId`] or its index).
     #[must_use]
-    pub fn with_group(mut self, g: usize) -> Self {
-        self.groups.push(g);
+    pub fn with_group(mut self, g: impl Into<DrivenGroupId>) -> Self {
+        self.groups.push(g.into());
         self
     }
     /// Adds analytic wall `w`.
@@ -236,6 +243,16 @@ impl<D: Dim> PowerMeter<D> {
         self
     }
 
+    /// Booked samples per block of [`Self::power_error`] (default
+    /// [`DEFAULT_POWER_BLOCK_SAMPLES`], at least 1; clears the blocks booked so far). Take
+    /// blocks much longer than the power's correlation time (for a mill, several
+    /// avalanches).
+    #[must_use]
+    pub fn with_block_samples(mut self, samples: u64) -> Self {
+        self.power_blocks = BlockAverage::new(samples);
+        self
+    }
+
     /// Restarts the averages (and the series) at time `start`.
     pub fn reset(&mut self, start: f64) {
         self.start = start;
@@ -244,6 +261,7 @@ impl<D: Dim> PowerMeter<D> {
         self.torque_integral = D::Angular::ZERO;
         self.samples.clear();
         self.booked = 0;
+        self.power_blocks.clear();
     }
 
     /// Measures the load at the simulation's current state, books it and returns it.
@@ -263,9 +281,17 @@ impl<D: Dim> PowerMeter<D> {
                 load = load + l;
             }
         }
-        let t = sim.time();
+        self.book(sim.time(), load);
+        load
+    }
+
+    /// Books a load measured at time `t` (what [`Self::sample`] does after measuring): it
+    /// stands for the interval since the last booked time. A time at or before it is not
+    /// booked.
+    pub fn book(&mut self, t: f64, load: Load<D>) {
         let dt = t - self.last;
         if dt > 0.0 {
+            self.power_blocks.push(load.power, dt);
             self.work += load.power * dt;
             self.torque_integral += load.torque * dt;
             self.last = t;
@@ -274,7 +300,6 @@ impl<D: Dim> PowerMeter<D> {
                 self.samples.push(LoadSample { time: t, load });
             }
         }
-        load
     }
 
     /// The samples kept in the series (every [`Self::series_stride`]-th booked one).
@@ -297,6 +322,14 @@ impl<D: Dim> PowerMeter<D> {
     pub fn mean_power(&self) -> Option<f64> {
         let e = self.elapsed();
         (e > 0.0).then(|| self.work / e)
+    }
+    /// Mean drawn power with its standard error from non-overlapping blocks of
+    /// [`Self::with_block_samples`] booked samples (each block's time average is one
+    /// sample; [`BlockAverage`]); `None` before two complete blocks. Its mean covers the
+    /// complete blocks only, so it can differ from [`Self::mean_power`] by the tail.
+    #[must_use]
+    pub fn power_error(&self) -> Option<BlockEstimate> {
+        self.power_blocks.estimate()
     }
     /// Time-averaged torque of the grains on the boundaries (force x length); `None` before
     /// the first booked sample.

@@ -34,7 +34,7 @@ mod load;
 
 pub use cylinder::Cylinder;
 pub use drum::{DrumRim, Lifters};
-pub use load::{group_load, wall_load, Load, LoadSample, PowerMeter};
+pub use load::{group_load, wall_load, Load, LoadSample, PowerMeter, DEFAULT_POWER_BLOCK_SAMPLES};
 
 use crate::dim::{Dim, VectorOps};
 use crate::error::{positive, ConfigError};
@@ -245,6 +245,37 @@ impl<D: Dim> From<Plane<D>> for WallShape<D> {
 impl<D: Dim> From<Cylinder<D>> for WallShape<D> {
     fn from(c: Cylinder<D>) -> Self {
         Self::Cylinder(c)
+    }
+}
+
+/// A user wall, boxed: `builder.wall(Box::new(MyWall))` (one dynamic call per particle and
+/// step, [`WallShape::Custom`]).
+impl<D: Dim, W: Wall<D> + 'static> From<Box<W>> for WallShape<D> {
+    fn from(w: Box<W>) -> Self {
+        Self::Custom(w)
+    }
+}
+
+impl<D: Dim> WallShape<D> {
+    /// A user wall as [`WallShape::Custom`] (`builder.wall(WallShape::custom(MyWall))`).
+    #[must_use]
+    pub fn custom(wall: impl Wall<D> + 'static) -> Self {
+        Self::Custom(Box::new(wall))
+    }
+}
+
+/// A handle to a driven group of a simulation, returned by
+/// [`SimulationBuilder::push_driven_group`](crate::SimulationBuilder::push_driven_group):
+/// the group's index in [`Simulation::driven_groups`](crate::Simulation::driven_groups),
+/// accepted wherever a group is addressed ([`group_load`], [`PowerMeter::with_group`]).
+/// A plain `usize` converts into it (groups numbered in the order they were added).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct DrivenGroupId(pub usize);
+
+impl From<usize> for DrivenGroupId {
+    fn from(index: usize) -> Self {
+        Self(index)
     }
 }
 

@@ -1,7 +1,7 @@
 //! The validated scene builder.
 
 use super::Simulation;
-use crate::boundary::{DrivenGroup, Motion, WallShape};
+use crate::boundary::{DrivenGroup, DrivenGroupId, Motion, WallShape};
 use crate::breakage::{Breakage, NoBreakage};
 use crate::contact::{ContactLaw, LeverArm};
 use crate::dim::{Dim, VectorOps};
@@ -140,10 +140,20 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
     }
     /// Makes the particles with the given insertion indices a rigid driven group following
     /// `motion` (they become driven, hence unbreakable and infinitely massive in contacts).
+    /// Groups are numbered in the order they are added; [`Self::push_driven_group`]
+    /// returns the number as a handle.
     #[must_use]
     pub fn driven_group(mut self, members: Vec<usize>, motion: Motion<D>) -> Self {
         self.groups.push((members, motion));
         self
+    }
+    /// As [`Self::driven_group`], returning the group's handle (for
+    /// [`group_load`](crate::boundary::group_load),
+    /// [`PowerMeter::with_group`](crate::boundary::PowerMeter::with_group) and
+    /// [`Simulation::driven_group`]).
+    pub fn push_driven_group(&mut self, members: Vec<usize>, motion: Motion<D>) -> DrivenGroupId {
+        self.groups.push((members, motion));
+        DrivenGroupId(self.groups.len() - 1)
     }
     /// Fixes the time step (time). Default: [`Self::steps_per_contact`] of 50.
     #[must_use]

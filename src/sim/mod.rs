@@ -27,7 +27,6 @@ mod owned;
 
 pub use builder::{SimulationBuilder, DEFAULT_MAX_DT_REDUCTION, DEFAULT_STEPS_PER_CONTACT};
 
-
 use crate::boundary::{DrivenGroup, WallShape};
 use crate::breakage::{Breakage, NoBreakage};
 use crate::contact::{
@@ -203,6 +202,12 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     pub fn driven_groups(&self) -> &[DrivenGroup<D>] {
         &self.groups
     }
+    /// The driven group of handle `id` (from
+    /// [`SimulationBuilder::push_driven_group`]); `None` for an unknown handle.
+    #[must_use]
+    pub fn driven_group(&self, id: crate::boundary::DrivenGroupId) -> Option<&DrivenGroup<D>> {
+        self.groups.get(id.0)
+    }
     /// The Verlet pair list with per-pair state.
     #[must_use]
     pub fn neighbor_list(&self) -> &NeighborList<D, L::History, B::PairState> {
@@ -352,7 +357,8 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     /// [`LimitingContact`]). [`LimitingContact::None`] for a scene without free particles.
     #[must_use]
     pub fn limiting_contact(&self) -> LimitingContact {
-        self.lightest_contact().map_or(LimitingContact::None, |(_, c)| c)
+        self.lightest_contact()
+            .map_or(LimitingContact::None, |(_, c)| c)
     }
 
     fn check_damping(&self) -> Result<(), ConfigError> {

@@ -54,7 +54,7 @@
 
 pub mod options;
 
-use crate::boundary::{Cylinder, DrumRim, Lifters, Motion, PowerMeter};
+use crate::boundary::{Cylinder, DrivenGroupId, DrumRim, Lifters, Motion, PowerMeter};
 use crate::breakage::{
     Breakage, FeedRecipe, FeedRegion, NoBreakage, Weibull, WeibullBreakage,
     DEFAULT_SIEVE_RADIUS_CGS,
@@ -574,8 +574,7 @@ impl BallMill {
         let group = if members.is_empty() {
             None
         } else {
-            b = b.driven_group(members, motion);
-            Some(0)
+            Some(b.push_driven_group(members, motion))
         };
         let wall = if rim.is_empty() || self.backstop {
             let c = Cylinder::<D2>::new(centre, m)?.rotating(omega, self.ramp)?;
@@ -826,7 +825,7 @@ pub struct MillLayout {
     /// Ids of the initial grains.
     pub grains: Vec<ParticleId>,
     /// Index of the drum's driven group (rim and lifters), if it has particles.
-    pub group: Option<usize>,
+    pub group: Option<DrivenGroupId>,
     /// Index of the analytic drum wall (smooth drum or backstop), if any.
     pub wall: Option<usize>,
     /// Signed angular velocity of the drum (rad / time, counter-clockwise positive).
