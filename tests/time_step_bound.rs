@@ -135,8 +135,14 @@ fn a_declared_smallest_radius_bounds_the_step() {
         .min_radius(0.02)
         .build()
         .unwrap();
-    assert!(close(sim.stability_limit(), verlet_bound(disk_mass(0.02) / 2.0)));
-    assert_eq!(sim.limiting_contact(), LimitingContact::SmallestRadius(0.02));
+    assert!(close(
+        sim.stability_limit(),
+        verlet_bound(disk_mass(0.02) / 2.0)
+    ));
+    assert_eq!(
+        sim.limiting_contact(),
+        LimitingContact::SmallestRadius(0.02)
+    );
 }
 
 /// A breakage model that may insert particles but states no smallest radius.
