@@ -25,6 +25,9 @@
 //! # Ok::<(), grist::Error>(())
 //! ```
 
+// docs.rs (nightly, `--cfg docsrs`): label feature-gated items with their feature.
+#![cfg_attr(docsrs, feature(doc_cfg))]
+
 pub mod analysis;
 pub mod assemblies;
 pub mod boundary;
