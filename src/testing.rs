@@ -28,8 +28,9 @@
 //!   grazing impacts is a known bug class).
 //!
 //! Running: [`deterministic_runner`] gives a proptest runner with a fixed seed and no
-//! failure-persistence files, and proptest itself is re-exported ([`proptest`]), so the
-//! kit works without a direct proptest dependency or knowing its runner configuration.
+//! failure-persistence files, and proptest itself is re-exported
+//! ([`proptest`](mod@proptest)), so the kit works without a direct proptest dependency or
+//! knowing its runner configuration.
 //!
 //! # Examples
 //! A user's law (a Hookean spring with a linear dashpot and capped viscous friction) goes
