@@ -100,14 +100,17 @@ fn driven_groups_by_handle() {
 /// driven end grain joins it.
 #[test]
 fn frames_from_short_contacts() {
-    let mut f = Frame::<D2>::default();
-    f.positions = (0..4).map(|k| DVec2::new(0.2 * k as f64, 0.0)).collect();
-    f.radii = vec![0.1; 4];
-    f.flags = vec![grist::Flags::default(); 4];
-    f.flags[3] = grist::Flags(grist::Flags::DRIVEN);
-    f.contacts = (0..3)
-        .map(|k| FrameContact::new(k + 1, Partner::Particle(k), 1500.0))
-        .collect();
+    let mut flags = vec![grist::Flags::default(); 4];
+    flags[3] = grist::Flags(grist::Flags::DRIVEN);
+    let f = Frame::<D2> {
+        positions: (0..4).map(|k| DVec2::new(0.2 * k as f64, 0.0)).collect(),
+        radii: vec![0.1; 4],
+        flags,
+        contacts: (0..3)
+            .map(|k| FrameContact::new(k + 1, Partner::Particle(k), 1500.0))
+            .collect(),
+        ..Frame::default()
+    };
     let full: Vec<FrameContact<D2>> = f
         .contacts
         .iter()
