@@ -192,10 +192,36 @@ impl Default for Weibull {
 /// breakage model would otherwise call for every rising contact force at every step.
 #[inline]
 fn power(x: f64, e: f64) -> f64 {
-    if e == e.trunc() && e.abs() <= 16.0 {
-        x.powi(e as i32)
+    // `e as i32` instead of `e.trunc()`: the baseline x86-64 target has no rounding
+    // instruction, and `trunc` is a libm call (1.4 % of a mill run's CPU samples).
+    if e.abs() <= 16.0 && f64::from(e as i32) == e {
+        powi_inline(x, e as i32)
     } else {
         x.powf(e)
+    }
+}
+
+/// `x^n` by binary exponentiation, bit for bit what `f64::powi` gives for an exponent known
+/// only at run time (LLVM lowers it to the runtime's `__powidf2`, the same loop, as a call:
+/// 2.2 % of a mill run's CPU samples), here inlined.
+#[inline]
+fn powi_inline(mut x: f64, n: i32) -> f64 {
+    let mut k = n.unsigned_abs();
+    let mut r = 1.0;
+    loop {
+        if k & 1 != 0 {
+            r *= x;
+        }
+        k >>= 1;
+        if k == 0 {
+            break;
+        }
+        x *= x;
+    }
+    if n < 0 {
+        1.0 / r
+    } else {
+        r
     }
 }
 
@@ -213,6 +239,26 @@ pub fn exponents(n: usize, z: f64) -> (f64, f64) {
 mod tests {
     use super::*;
     use crate::dim::{D2, D3};
+
+    #[test]
+    fn inlined_integer_power_is_powi_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        for _ in 0..200_000 {
+            let x: f64 = 10f64.powf(rng.random_range(-8.0..8.0));
+            let n: i32 = rng.random_range(-16..=16);
+            // A run-time exponent, as in the model (a constant one LLVM may expand itself).
+            let n = std::hint::black_box(n);
+            assert_eq!(powi_inline(x, n).to_bits(), x.powi(n).to_bits(), "{x}^{n}");
+        }
+        for n in [-3, 4, 0, 1, -1, 16, -16] {
+            for x in [0.0, -0.0, -2.5, f64::INFINITY, f64::MIN_POSITIVE, 1e300, 1e-300] {
+                let n = std::hint::black_box(n);
+                let (a, b) = (powi_inline(x, n), x.powi(n));
+                assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "{x}^{n}");
+            }
+        }
+    }
 
     #[test]
     fn integer_and_fractional_powers_agree_with_powf() {
