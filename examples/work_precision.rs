@@ -385,8 +385,11 @@ impl Scene for Oblique {
         } else {
             RADIUS + self.vn * dt * (1.0 + self.phase)
         };
+        // The reference runs (`phase < 0`) start in contact, 1e-15 cm deep: allowed
+        // explicitly since the builder refuses initial wall overlaps (issue 10).
         let mut sim = Simulation::<D2, _, _>::builder(law, integ)
             .dt(dt)
+            .allow_initial_overlap(self.phase < 0.0)
             .wall(Plane::new(DVec2::ZERO, DVec2::Y)?)
             .particle(
                 ParticleSpec::new(DVec2::new(0.0, y), RADIUS)
