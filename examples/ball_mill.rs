@@ -32,8 +32,12 @@ use grist::analysis::{
     Bins, ChainParams, ForceChains, FragmentDistribution, Grid, Observables, ObservablesConfig,
     Pressures, SizeMeasure,
 };
-use grist::assemblies::ball_mill::options::{self, Command, IntegratorChoice, RunOptions};
-use grist::assemblies::ball_mill::{BallMill, Mill};
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser};
+use grist::analysis::ChainTopology;
+use grist::assemblies::ball_mill::options::{IntegratorChoice, RunOptions};
+use grist::assemblies::ball_mill::{BallMill, Mill, Preset};
+use progress::Progress;
 use grist::breakage::{WeibullBreakage, DEFAULT_SIEVE_RADIUS_CGS};
 use grist::io::picture::{ColorScale, LinePlot, Series, Snapshot};
 use grist::io::report::{write_fragments, write_observables, ReportOptions};
@@ -41,8 +45,11 @@ use grist::io::vtk::VtkSeries;
 use grist::prelude::*;
 use grist::ParticleId;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+#[path = "common/progress.rs"]
+mod progress;
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
 
@@ -108,30 +115,166 @@ macro_rules! save {
     }};
 }
 
+/// Runs the paper's 2D ball mill (Buchholtz, Freund & Poeschel 2000) and writes pictures,
+/// CSV time series and VTK files into a folder; prints one JSON summary line on stdout and
+/// progress on stderr.
+#[derive(Parser, Debug)]
+#[command(
+    name = "ball_mill",
+    override_usage = "cargo run --release --example ball_mill -- [OPTIONS]",
+    after_help = "Every run writes its fully resolved configuration to <out>/config.toml (feature \
+`serde`); `--config <out>/config.toml` reruns it bit for bit. Exit code 2 on bad options, 1 \
+when the run fails."
+)]
+struct Cli {
+    /// TOML file with a [run] table (these options, by their long names with `_`) and
+    /// optionally a full [mill] description, e.g. examples/configs/section4.toml or a run's
+    /// config.toml; options given here override it (needs the `serde` feature)
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// section4 (breakage mill, ~940 grains, 40 % fill; default) or section5 (800 grains,
+    /// force chains, no breakage); replaces a config file's [mill]
+    #[arg(long, value_name = "NAME", value_parser = parse_preset)]
+    preset: Option<Preset>,
+    /// Drum speed as a fraction of the critical speed n_c, in (0, 3] [default: 0.64]
+    #[arg(long, value_name = "F", allow_negative_numbers = true)]
+    speed: Option<f64>,
+    /// Simulated time measured after relaxation, in s [default: 0.3]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Relaxation time before measuring, in s (the drum speed ramps up over the first 0.1 s)
+    /// [default: 0.15]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    relax: Option<f64>,
+    /// Seed of every random choice [default: 1]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(..=i64::MAX as u64))]
+    seed: Option<u64>,
+    /// Output folder [default: target/ball_mill/<preset>-<speed>nc-s<seed>]
+    #[arg(long, value_name = "DIR", value_parser = clap::builder::NonEmptyStringValueParser::new())]
+    out: Option<String>,
+    /// Fracture grains: on|off [default: on for section4, off for section5]
+    #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
+    breakage: Option<bool>,
+    /// Force in dyn at which a 0.1 cm grain breaks with 63 % probability (Weibull, Eq. 15)
+    /// [default: 50000]
+    #[arg(long, value_name = "F", allow_negative_numbers = true)]
+    strength: Option<f64>,
+    /// gear6 (the paper's, default), verlet or euler
+    #[arg(long, value_name = "NAME", value_parser = parse_integrator)]
+    integrator: Option<IntegratorChoice>,
+    /// Number of snapshot frames (PNG + VTK) written, at most 1000 [default: 4]
+    #[arg(long, value_name = "N")]
+    snapshots: Option<usize>,
+    /// How force-chain triples are joined: linear (non-branching chains, the paper's
+    /// reading; default) or network (connected sets of triples)
+    #[arg(long, value_name = "TOPOLOGY", value_parser = parse_chains)]
+    chains: Option<ChainTopology>,
+    /// Write a checkpoint every T s of simulated time (and at the end) to
+    /// <out>/checkpoint.ckpt, atomically (needs the `serde` feature)
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    checkpoint_every: Option<f64>,
+    /// Continue the run saved in FILE (a checkpoint of this example with the same preset,
+    /// speed, seed, strength, breakage and integrator; other options are refused by name);
+    /// the trajectory is bit-identical to an uninterrupted run, the series, pictures and
+    /// summary cover the part after the resume
+    #[arg(long, value_name = "FILE", value_parser = clap::builder::NonEmptyStringValueParser::new())]
+    resume: Option<String>,
+}
+
+fn parse_preset(s: &str) -> Result<Preset, String> {
+    match s {
+        "section4" | "4" => Ok(Preset::Section4),
+        "section5" | "5" => Ok(Preset::Section5),
+        _ => Err("expected section4 or section5".into()),
+    }
+}
+
+fn parse_on_off(s: &str) -> Result<bool, String> {
+    match s {
+        "on" | "true" | "yes" => Ok(true),
+        "off" | "false" | "no" => Ok(false),
+        _ => Err("expected on or off".into()),
+    }
+}
+
+fn parse_integrator(s: &str) -> Result<IntegratorChoice, String> {
+    match s {
+        "gear6" | "gear" => Ok(IntegratorChoice::Gear6),
+        "verlet" => Ok(IntegratorChoice::Verlet),
+        "euler" => Ok(IntegratorChoice::Euler),
+        _ => Err("expected gear6, verlet or euler".into()),
+    }
+}
+
+fn parse_chains(s: &str) -> Result<ChainTopology, String> {
+    ChainTopology::from_name(s).ok_or_else(|| "expected linear or network".into())
+}
+
+/// What the run computes: its options, the mill and, from a config file, the time step
+/// that file was written with.
+struct Resolved {
+    opts: RunOptions,
+    mill: BallMill,
+    file_dt: Option<f64>,
+}
+
+/// The options of `cli` over those of its config file over the defaults; a bad value or
+/// file exits with code 2 (clap's usage-error code).
+fn resolve(cli: Cli) -> Resolved {
+    let usage = |kind, msg: String| -> ! { Cli::command().error(kind, msg).exit() };
+    let (mut o, mut file_mill, file_dt) = match &cli.config {
+        Some(path) => config::load(path)
+            .unwrap_or_else(|e| usage(ErrorKind::ValueValidation, format!("--config: {e}"))),
+        None => (RunOptions::default(), None, None),
+    };
+    if let Some(p) = cli.preset {
+        // A preset replaces the file's mill, and with it the preset's breakage default.
+        o.preset = p;
+        o.breakage = p == Preset::Section4;
+        file_mill = None;
+    }
+    o.speed = cli.speed.unwrap_or(o.speed);
+    o.duration = cli.duration.unwrap_or(o.duration);
+    o.relax = cli.relax.unwrap_or(o.relax);
+    o.seed = cli.seed.unwrap_or(o.seed);
+    o.breakage = cli.breakage.unwrap_or(o.breakage);
+    o.strength = cli.strength.unwrap_or(o.strength);
+    o.integrator = cli.integrator.unwrap_or(o.integrator);
+    o.snapshots = cli.snapshots.unwrap_or(o.snapshots);
+    o.chains = cli.chains.unwrap_or(o.chains);
+    o.checkpoint_every = cli.checkpoint_every.or(o.checkpoint_every);
+    o.resume = cli.resume.map(PathBuf::from);
+    o.out = cli.out.map_or_else(|| o.default_out(), PathBuf::from);
+    if let Err(e) = o.validate() {
+        usage(ErrorKind::ValueValidation, e.to_string());
+    }
+    let mill = file_mill.map_or_else(
+        || o.mill(),
+        |m| {
+            m.with_speed_fraction(o.speed)
+                .with_seed(o.seed)
+                .with_fracture_force(o.strength)
+        },
+    );
+    Resolved {
+        opts: o,
+        mill,
+        file_dt,
+    }
+}
+
 fn main() {
-    let cmd = match options::parse(std::env::args().skip(1)) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}\n\n{}", options::USAGE);
-            std::process::exit(2);
-        }
-    };
-    let opts = match cmd {
-        Command::Help => {
-            print!("{}", options::USAGE);
-            return;
-        }
-        Command::Run(o) => o,
-    };
+    let run = resolve(Cli::parse());
+    let opts = &run.opts;
     // An unwritable output folder fails now, not after the mill was built and run.
     if let Err(e) = probe_output(&opts.out) {
         eprintln!("error: {e}");
         std::process::exit(1);
     }
     let result = match opts.integrator {
-        IntegratorChoice::Gear6 => with_breakage(&opts, Gear6::new()),
-        IntegratorChoice::Verlet => with_breakage(&opts, VelocityVerlet::new()),
-        IntegratorChoice::Euler => with_breakage(&opts, SymplecticEuler),
+        IntegratorChoice::Gear6 => with_breakage(&run, Gear6::new()),
+        IntegratorChoice::Verlet => with_breakage(&run, VelocityVerlet::new()),
+        IntegratorChoice::Euler => with_breakage(&run, SymplecticEuler),
     };
     match result {
         Ok(json) => println!("{json}"),
@@ -139,6 +282,104 @@ fn main() {
             eprintln!("error: {e}");
             std::process::exit(1);
         }
+    }
+}
+
+/// The run's configuration as TOML (feature `serde`): `[run]` ([`RunOptions`]), `[mill]`
+/// (the full [`BallMill`]) and `[derived]` (what follows from them, for the reader; its
+/// `dt` is compared on load).
+mod config {
+    use super::{BallMill, RunOptions};
+    use std::path::Path;
+
+    /// What `[derived]` holds.
+    #[derive(serde::Serialize, serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct Derived {
+        /// grist version that wrote the file.
+        pub grist: String,
+        /// Time step (s).
+        pub dt: f64,
+        /// Critical speed n_c (1/s).
+        pub critical_speed: f64,
+        /// Signed drum angular velocity (rad/s).
+        pub omega: f64,
+        /// Relaxation steps.
+        pub relax_steps: u64,
+        /// Measured steps.
+        pub measured_steps: u64,
+        /// Grains placed.
+        pub grains: usize,
+        /// Rim and lifter disks.
+        pub wall_particles: usize,
+    }
+
+    #[cfg(feature = "serde")]
+    #[derive(serde::Serialize, serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct File {
+        run: RunOptions,
+        mill: Option<BallMill>,
+        derived: Option<Derived>,
+    }
+
+    /// Reads a config file: the options (output folder: none), the mill if the file has
+    /// one (checked against the options) and the file's time step.
+    #[cfg(feature = "serde")]
+    pub fn load(path: &Path) -> Result<(RunOptions, Option<BallMill>, Option<f64>), String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let f: File = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        if let Some(m) = &f.mill {
+            f.run
+                .check_mill(m)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        Ok((f.run, f.mill, f.derived.map(|d| d.dt)))
+    }
+
+    /// Without `serde`: refused.
+    #[cfg(not(feature = "serde"))]
+    pub fn load(_: &Path) -> Result<(RunOptions, Option<BallMill>, Option<f64>), String> {
+        Err("config files need the `serde` feature \
+             (cargo run --release --features serde --example ball_mill -- --config FILE)"
+            .into())
+    }
+
+    /// Writes `<out>/config.toml` and returns its path; `None` without `serde`.
+    #[cfg(feature = "serde")]
+    pub fn write(
+        out: &Path,
+        run: &RunOptions,
+        mill: &BallMill,
+        derived: Derived,
+    ) -> Result<Option<String>, String> {
+        let file = File {
+            run: run.clone(),
+            mill: Some(*mill),
+            derived: Some(derived),
+        };
+        let body = toml::to_string(&file).map_err(|e| format!("config.toml: {e}"))?;
+        let text = format!(
+            "# ball_mill run configuration, fully resolved. Rerun it bit for bit with\n\
+             #   cargo run --release --features serde --example ball_mill -- --config {}\n\
+             # (options given there override this file; [derived] is informative, its dt is\n\
+             # compared on load).\n\n{body}",
+            out.join("config.toml").display()
+        );
+        let path = out.join("config.toml");
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(Some(path.display().to_string()))
+    }
+
+    /// Without `serde`: nothing written.
+    #[cfg(not(feature = "serde"))]
+    pub fn write(
+        _: &Path,
+        _: &RunOptions,
+        _: &BallMill,
+        _: Derived,
+    ) -> Result<Option<String>, String> {
+        Ok(None)
     }
 }
 
@@ -229,18 +470,13 @@ impl BreakageReport for WeibullBreakage<D2> {
     checkpoint_methods!();
 }
 
-fn with_breakage<I: Integrator<D2> + Persist>(opts: &RunOptions, integrator: I) -> Res<String> {
-    let desc: BallMill = opts
-        .preset
-        .mill()
-        .with_speed_fraction(opts.speed)
-        .with_seed(opts.seed)
-        .with_fracture_force(opts.strength);
-    if opts.breakage {
+fn with_breakage<I: Integrator<D2> + Persist>(run: &Resolved, integrator: I) -> Res<String> {
+    let desc = &run.mill;
+    if run.opts.breakage {
         let model = desc.paper_breakage()?;
-        drive(opts, &desc, desc.build_with(integrator, model)?)
+        drive(run, desc.build_with(integrator, model)?)
     } else {
-        drive(opts, &desc, desc.build_with(integrator, NoBreakage)?)
+        drive(run, desc.build_with(integrator, NoBreakage)?)
     }
 }
 
@@ -248,10 +484,10 @@ type Sim<I, B> = Simulation<D2, PaperLaw, I, B>;
 
 /// Relaxes, measures, writes the outputs and returns the JSON summary line.
 fn drive<I: Integrator<D2> + Persist, B: BreakageReport>(
-    opts: &RunOptions,
-    desc: &BallMill,
+    run: &Resolved,
     mut mill: Mill<I, B>,
 ) -> Res<String> {
+    let (opts, desc) = (&run.opts, &run.mill);
     let out = opts.out.as_path();
     std::fs::create_dir_all(out)?;
     let dt = mill.sim.dt();
@@ -315,28 +551,44 @@ fn drive<I: Integrator<D2> + Persist, B: BreakageReport>(
         measure_steps,
         out.display()
     );
+    if let Some(file_dt) = run.file_dt {
+        if file_dt.to_bits() != dt.to_bits() {
+            eprintln!(
+                "ball_mill: warning: the config file was written with dt = {file_dt:e} s, this \
+                 build gives {dt:e} s: the run will not be bit-identical to the file's"
+            );
+        }
+    }
+    let derived = config::Derived {
+        grist: env!("CARGO_PKG_VERSION").to_string(),
+        dt,
+        critical_speed: mill.layout.critical_speed,
+        omega: mill.layout.omega,
+        relax_steps,
+        measured_steps: total - relax_steps,
+        grains: mill.layout.grains.len(),
+        wall_particles: mill.layout.wall_particles(),
+    };
+    let config_file = config::write(out, opts, desc, derived)?;
+    if config_file.is_none() {
+        eprintln!("ball_mill: config.toml not written (needs the `serde` feature)");
+    }
     let clock = Instant::now();
-    let mut last_report = Instant::now();
     let mut free_steps: u64 = 0;
     let left = relax_left + measure_steps;
+    let mut progress = Progress::new("ball_mill", left);
     let mut report = |sim: &Sim<I, B>, done: u64, free_steps: u64| {
-        if last_report.elapsed().as_secs_f64() < 3.0 && done < left {
-            return;
-        }
-        last_report = Instant::now();
-        let secs = clock.elapsed().as_secs_f64();
-        let rate = done as f64 / secs;
-        eprintln!(
-            "  t = {:.4} s ({:5.1} %), {:6} grains, {} fractures, {:.0} steps/s, {:.2e} \
-             particle-steps/s, ETA {:.0} s",
-            sim.time(),
-            100.0 * done as f64 / left as f64,
-            sim.particles().free_count(),
-            sim.breakage().fractures(),
-            rate,
-            free_steps as f64 / secs,
-            (left - done) as f64 / rate.max(1e-9)
-        );
+        progress.set(done, || {
+            let secs = clock.elapsed().as_secs_f64();
+            format!(
+                "t = {:.4} s, {} grains, {} fractures, {:.0} steps/s, {:.2e} particle-steps/s",
+                sim.time(),
+                sim.particles().free_count(),
+                sim.breakage().fractures(),
+                done as f64 / secs,
+                free_steps as f64 / secs,
+            )
+        });
     };
 
     // Relaxation: the placed bed settles while the drum ramps up.
@@ -433,6 +685,8 @@ fn drive<I: Integrator<D2> + Persist, B: BreakageReport>(
         }
         report(&mill.sim, relax_left + k, free_steps);
     }
+    drop(report);
+    progress.finish();
     let secs = clock.elapsed().as_secs_f64();
     let sim_time = mill.sim.time() - t0;
 
@@ -466,57 +720,50 @@ fn drive<I: Integrator<D2> + Persist, B: BreakageReport>(
     for path in write_fragments(out, &sizes, &report_opts)? {
         outputs.push(path.display().to_string());
     }
-    let frag = fragment_summary(&mill.sim.frame(), &mill.sim.breakage().fragment_ids());
-    let chain = chain_summary(&obs);
-
+    outputs.extend(config_file);
     let fractures = mill.sim.breakage().fractures() - fractures0;
     let mass_now = mill.sim.particles().free_mass() + mill.sim.breakage().booked_mass();
     let mass_error = (mass_now - mass0) / mass0;
-    let mut json = String::new();
-    write!(
-        json,
-        "{{\"example\":\"ball_mill\",\"preset\":\"{}\",\"grains\":{},\"grains_initial\":{},\
-         \"wall_particles\":{},\"lifters\":{},\"fill\":{:.4},\"speed_fraction\":{},\
-         \"omega\":{:.4},\"critical_speed\":{:.4},\"integrator\":\"{}\",\"breakage\":{},\
-         \"seed\":{},\"strength\":{},\"dt\":{:e},\"relax_time\":{},\"sim_time\":{:.6},\"steps\":{},\"resumed_from_step\":{},\
-         \"fractures\":{},\"fracture_rate\":{:.4},\"mass_error\":{:e},\"wall_seconds\":{:.2},\
-         \"particle_steps_per_s\":{:.4e},\"power\":{:.6e},\"torque\":{:.6e},\
-         \"power_unit\":\"erg/s\",\"frames\":{},\"chain_member_fraction\":{:.4},\
-         {chain},{frag},\"outputs\":[{}]}}",
-        opts.preset.name(),
-        mill.grain_count(),
-        mill.layout.grains.len(),
-        mill.layout.wall_particles(),
-        mill.layout.lifters.len(),
-        mill.layout.fill,
-        opts.speed,
-        mill.layout.omega,
-        mill.layout.critical_speed,
-        opts.integrator.name(),
-        opts.breakage,
-        opts.seed,
-        opts.strength,
-        dt,
-        opts.relax,
-        sim_time,
-        mill.sim.steps(),
-        resumed_at,
-        fractures,
-        fractures as f64 / sim_time,
-        mass_error,
-        secs,
-        free_steps as f64 / secs,
-        meter.mean_power().unwrap_or(0.0),
-        meter.mean_torque().unwrap_or(0.0),
-        obs.frames(),
-        obs.member_fraction().mean(),
-        outputs
-            .iter()
-            .map(|o| format!("\"{}\"", o.replace('\\', "/")))
-            .collect::<Vec<_>>()
-            .join(",")
-    )?;
-    Ok(json)
+    let mut json = serde_json::json!({
+        "example": "ball_mill",
+        "preset": opts.preset.name(),
+        "grains": mill.grain_count(),
+        "grains_initial": mill.layout.grains.len(),
+        "wall_particles": mill.layout.wall_particles(),
+        "lifters": mill.layout.lifters.len(),
+        "fill": mill.layout.fill,
+        "speed_fraction": opts.speed,
+        "omega": mill.layout.omega,
+        "critical_speed": mill.layout.critical_speed,
+        "integrator": opts.integrator.name(),
+        "breakage": opts.breakage,
+        "seed": opts.seed,
+        "strength": opts.strength,
+        "dt": dt,
+        "relax_time": opts.relax,
+        "sim_time": sim_time,
+        "steps": mill.sim.steps(),
+        "resumed_from_step": resumed_at,
+        "fractures": fractures,
+        "fracture_rate": fractures as f64 / sim_time,
+        "mass_error": mass_error,
+        "wall_seconds": secs,
+        "particle_steps_per_s": free_steps as f64 / secs,
+        "power": meter.mean_power().unwrap_or(0.0),
+        "torque": meter.mean_torque().unwrap_or(0.0),
+        "power_unit": "erg/s",
+        "frames": obs.frames(),
+        "chain_member_fraction": obs.member_fraction().mean(),
+    });
+    let fields = json.as_object_mut().ok_or("summary is an object")?;
+    fields.extend(chain_summary(&obs));
+    fields.extend(fragment_summary(
+        &mill.sim.frame(),
+        &mill.sim.breakage().fragment_ids(),
+    ));
+    let outputs: Vec<String> = outputs.iter().map(|o| o.replace('\\', "/")).collect();
+    fields.insert("outputs".into(), outputs.into());
+    Ok(json.to_string())
 }
 
 /// Writes snapshot `k`: disks coloured by the local pressure `P_i` (Eq. 21) on the fixed
@@ -576,8 +823,9 @@ fn write_power_plot(out: &Path, meter: &grist::boundary::PowerMeter<D2>) -> Res<
 }
 
 /// JSON fields on the fragments at the end of the run: `fragments` (live particles that
-/// came out of a fracture), their share of the free mass and their median radius (cm).
-fn fragment_summary(frame: &grist::Frame<D2>, fragment_ids: &[ParticleId]) -> String {
+/// came out of a fracture), their share of the free mass and their median radius (cm;
+/// `null` without fragments).
+fn fragment_summary(frame: &grist::Frame<D2>, fragment_ids: &[ParticleId]) -> Fields {
     let (mut free_mass, mut frag_mass) = (0.0, 0.0);
     let mut radii = Vec::new();
     for i in 0..frame.positions.len() {
@@ -592,43 +840,50 @@ fn fragment_summary(frame: &grist::Frame<D2>, fragment_ids: &[ParticleId]) -> St
     }
     radii.sort_by(f64::total_cmp);
     let median = match radii.len() {
-        0 => "null".to_string(),
-        n if n % 2 == 1 => format!("{:.5}", radii[n / 2]),
-        n => format!("{:.5}", 0.5 * (radii[n / 2 - 1] + radii[n / 2])),
+        0 => None,
+        n if n % 2 == 1 => Some(radii[n / 2]),
+        n => Some(0.5 * (radii[n / 2 - 1] + radii[n / 2])),
     };
-    format!(
-        "\"fragments\":{},\"fragment_mass_fraction\":{:.4},\"fragment_median_radius\":{median}",
-        radii.len(),
-        frag_mass / free_mass.max(f64::MIN_POSITIVE)
-    )
+    fields(serde_json::json!({
+        "fragments": radii.len(),
+        "fragment_mass_fraction": frag_mass / free_mass.max(f64::MIN_POSITIVE),
+        "fragment_median_radius": median,
+    }))
 }
 
 /// JSON fields on the force chains over all frames: topology, Eq. 33's fitted `a`, chains
 /// per frame, mean and largest length, and the Fig. 11 profile (chains of length 8: their
-/// number and the mean maximal force at the bottom over that at the top).
-fn chain_summary(obs: &Observables<D2>) -> String {
+/// number and the mean maximal force at the bottom over that at the top; `null` when
+/// undefined).
+fn chain_summary(obs: &Observables<D2>) -> Fields {
     let rows = obs.statistics().rows();
     let chains: u64 = rows.iter().map(|r| r.1).sum();
     let grains: u64 = rows.iter().map(|r| r.0 as u64 * r.1).sum();
     let frames = obs.frames().max(1) as f64;
-    let fit = obs
-        .fit()
-        .map_or("null".to_string(), |f| format!("{:.4e}", f.a));
     let profile = obs.profile();
     let ratio = profile
         .normalised_to_top()
         .and_then(|v| v.last().copied())
-        .filter(|x| x.is_finite())
-        .map_or("null".to_string(), |x| format!("{x:.4}"));
-    format!(
-        "\"chain_topology\":\"{}\",\"fitted_a\":{fit},\"chains_per_frame\":{:.2},\
-         \"mean_chain_length\":{:.3},\"max_chain_length\":{},\"profile_length\":{},\
-         \"profile_chains\":{},\"profile_bottom_over_top\":{ratio}",
-        obs.config().chains.topology.name(),
-        chains as f64 / frames,
-        grains as f64 / (chains.max(1)) as f64,
-        obs.statistics().max_length(),
-        profile.length(),
-        profile.chains()
-    )
+        .filter(|x| x.is_finite());
+    fields(serde_json::json!({
+        "chain_topology": obs.config().chains.topology.name(),
+        "fitted_a": obs.fit().map(|f| f.a),
+        "chains_per_frame": chains as f64 / frames,
+        "mean_chain_length": grains as f64 / (chains.max(1)) as f64,
+        "max_chain_length": obs.statistics().max_length(),
+        "profile_length": profile.length(),
+        "profile_chains": profile.chains(),
+        "profile_bottom_over_top": ratio,
+    }))
+}
+
+/// Fields of a JSON summary, in order.
+type Fields = serde_json::Map<String, serde_json::Value>;
+
+/// The fields of a `json!` object.
+fn fields(v: serde_json::Value) -> Fields {
+    match v {
+        serde_json::Value::Object(m) => m,
+        _ => Fields::new(),
+    }
 }

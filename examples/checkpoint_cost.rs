@@ -10,14 +10,25 @@
 //! Prints one JSON line: bytes and nanoseconds per particle, and how many time steps one
 //! checkpoint costs. The figures are in `docs/performance.md`.
 
+use clap::Parser;
 use grist::assemblies::ball_mill::Preset;
 use grist::prelude::*;
 use std::time::Instant;
 
+/// What a checkpoint of the section-4 ball mill costs, against one time step.
+#[derive(Parser, Debug)]
+#[command(
+    name = "checkpoint_cost",
+    override_usage = "cargo run --release --features serde --example checkpoint_cost [-- OUT_DIR]"
+)]
+struct Cli {
+    /// Folder for the temporary checkpoint file
+    #[arg(value_name = "OUT_DIR", default_value = "target")]
+    out: std::path::PathBuf,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = std::env::args()
-        .nth(1)
-        .map_or_else(|| std::path::PathBuf::from("target"), Into::into);
+    let out = Cli::parse().out;
     std::fs::create_dir_all(&out)?;
     let desc = Preset::Section4.mill();
     let model = desc.paper_breakage()?;
@@ -67,22 +78,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::remove_file(&path)?;
 
     let ns = |s: f64| s * 1e9 / n as f64;
-    println!(
-        "{{\"example\":\"checkpoint_cost\",\"particles\":{n},\"pairs\":{pairs},\
-         \"events\":{},\"bytes\":{},\"bytes_per_particle\":{:.1},\
-         \"encode_ns_per_particle\":{:.1},\"checksum_ns_per_particle\":{:.1},\
-         \"write_ns_per_particle\":{:.1},\
-         \"load_ns_per_particle\":{:.1},\"step_ns_per_particle\":{:.1},\
-         \"write_in_steps\":{:.2}}}",
-        sim.breakage().log().events().len(),
-        bytes.len(),
-        bytes.len() as f64 / n as f64,
-        ns(encode),
-        ns(checksum),
-        ns(write),
-        ns(load),
-        ns(per_step),
-        write / per_step
-    );
+    let summary = serde_json::json!({
+        "example": "checkpoint_cost",
+        "particles": n,
+        "pairs": pairs,
+        "events": sim.breakage().log().events().len(),
+        "bytes": bytes.len(),
+        "bytes_per_particle": bytes.len() as f64 / n as f64,
+        "encode_ns_per_particle": ns(encode),
+        "checksum_ns_per_particle": ns(checksum),
+        "write_ns_per_particle": ns(write),
+        "load_ns_per_particle": ns(load),
+        "step_ns_per_particle": ns(per_step),
+        "write_in_steps": write / per_step,
+    });
+    println!("{summary}");
     Ok(())
 }

@@ -9,91 +9,70 @@
 
 use grist::breakage::compression::CompressionTest;
 use grist::breakage::stats::weibull_plot;
+use clap::Parser;
+use progress::Progress;
 use std::process::ExitCode;
 
-const HELP: &str = "compression_test: virtual single-particle crushing test (Weibull statistics)
+#[path = "common/progress.rs"]
+mod progress;
 
-Options (CGS units; defaults are the paper's case):
-  --radius R              disk radius in cm (default 0.1)
-  --z Z                   Weibull exponent z (default 2: P = 1 - exp(-c R^-3 F^4), Eq. 15)
-  --c C                   Weibull constant c (default: 63 % failure of R = 0.1 cm at 5000 dyn)
-  --n N                   number of disks (default 1000)
-  --speed V               closing speed of the gap in cm/s (default 1)
-  --steps-per-contact K   time steps per contact of the sieve-sized fragments (default 50)
-  --seed S                random seed (default 1)
-  --no-plot               do not print the Weibull plot lines
-  --help                  this text
-
-stdout: '# ln_F ln_ln_1_over_1_minus_P' lines (Weibull plot), then one JSON line with
-fitted_slope (least squares on the plot), fitted_slope_mle and its standard error,
-expected_slope (2z), fitted_c (per contact site, slope fixed at 2z; each disk has two
-plate contacts), fitted_c_free (free two-parameter fit), c, n_particles, n_broken, mass_error, momentum_error, fractures, dt, steps,
-wall_seconds.";
-
-fn parse() -> Result<(CompressionTest, bool), String> {
-    let mut t = CompressionTest::default();
-    let mut plot = true;
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        if a == "--help" || a == "-h" {
-            println!("{HELP}");
-            std::process::exit(0);
-        }
-        if a == "--no-plot" {
-            plot = false;
-            continue;
-        }
-        const VALUED: [&str; 7] = [
-            "--radius",
-            "--z",
-            "--c",
-            "--speed",
-            "--steps-per-contact",
-            "--n",
-            "--seed",
-        ];
-        if !VALUED.contains(&a.as_str()) {
-            return Err(format!("unknown option {a} (see --help)"));
-        }
-        let val = args
-            .next()
-            .ok_or_else(|| format!("option {a} needs a value"))?;
-        let num = || {
-            val.parse::<f64>()
-                .map_err(|_| format!("option {a}: '{val}' is not a number"))
-        };
-        match a.as_str() {
-            "--radius" => t.radius = num()?,
-            "--z" => t.z = num()?,
-            "--c" => t.c = Some(num()?),
-            "--speed" => t.speed = num()?,
-            "--steps-per-contact" => t.steps_per_contact = num()?,
-            "--n" => {
-                t.n = val
-                    .parse()
-                    .map_err(|_| format!("option --n: '{val}' is not a count"))?;
-            }
-            "--seed" => {
-                t.seed = val
-                    .parse()
-                    .map_err(|_| format!("option --seed: '{val}' is not an integer"))?;
-            }
-            _ => return Err(format!("unknown option {a} (see --help)")),
-        }
-    }
-    Ok((t, plot))
+/// Virtual single-particle crushing test (Weibull statistics), CGS units; the defaults are
+/// the paper's case.
+#[derive(Parser, Debug)]
+#[command(
+    name = "compression_test",
+    override_usage = "cargo run --release --example compression_test -- [OPTIONS]",
+    after_help = "stdout: '# ln_F ln_ln_1_over_1_minus_P' lines (Weibull plot), then one JSON line \
+with fitted_slope (least squares on the plot), fitted_slope_mle and its standard error, \
+expected_slope (2z), fitted_c (per contact site, slope fixed at 2z; each disk has two plate \
+contacts), fitted_c_free (free two-parameter fit), c, n_particles, n_broken, mass_error, \
+momentum_error, fractures, dt, steps, wall_seconds. Exit code 2 on bad options or values \
+the test refuses."
+)]
+struct Cli {
+    /// Disk radius in cm
+    #[arg(long, value_name = "R", default_value_t = 0.1, allow_negative_numbers = true)]
+    radius: f64,
+    /// Weibull exponent z (2: P = 1 - exp(-c R^-3 F^4), Eq. 15)
+    #[arg(long, value_name = "Z", default_value_t = 2.0, allow_negative_numbers = true)]
+    z: f64,
+    /// Weibull constant c [default: 63 % failure of R = 0.1 cm at 5000 dyn]
+    #[arg(long, value_name = "C", allow_negative_numbers = true)]
+    c: Option<f64>,
+    /// Number of disks
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    n: usize,
+    /// Closing speed of the gap in cm/s
+    #[arg(long, value_name = "V", default_value_t = 1.0, allow_negative_numbers = true)]
+    speed: f64,
+    /// Time steps per contact of the sieve-sized fragments
+    #[arg(long, value_name = "K", default_value_t = 50.0, allow_negative_numbers = true)]
+    steps_per_contact: f64,
+    /// Random seed
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    seed: u64,
+    /// Do not print the Weibull plot lines
+    #[arg(long)]
+    no_plot: bool,
 }
 
 fn main() -> ExitCode {
-    let (test, plot) = match parse() {
-        Ok(x) => x,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+    let cli = Cli::parse();
+    let test = CompressionTest {
+        radius: cli.radius,
+        z: cli.z,
+        c: cli.c,
+        n: cli.n,
+        speed: cli.speed,
+        steps_per_contact: cli.steps_per_contact,
+        seed: cli.seed,
+        ..CompressionTest::default()
     };
+    let plot = !cli.no_plot;
     let start = std::time::Instant::now();
-    let result = test.run(|done, n| eprintln!("broken {done} / {n}"));
+    let mut progress = Progress::new("compression_test", test.n as u64);
+    let result = test.run(|done, n| progress.set(done as u64, || format!("broken {done} / {n}")));
+    progress.finish();
     let r = match result {
         Ok(r) => r,
         Err(e) => {
@@ -113,34 +92,29 @@ fn main() -> ExitCode {
         (f.slope_lsq, f.slope_mle, f.slope_mle_se)
     });
     let (_, b) = r.strength.exponents::<grist::D2>();
-    let num = |x: f64| {
-        if x.is_finite() {
-            format!("{x:e}")
-        } else {
-            "null".to_string()
-        }
-    };
-    println!(
-        "{{\"example\":\"compression_test\",\"radius\":{},\"z\":{},\"c\":{},\"expected_slope\":{},\"fitted_slope\":{},\"fitted_slope_mle\":{},\"slope_mle_se\":{},\"fitted_c\":{},\"fitted_c_free\":{},\"n_particles\":{},\"n_broken\":{},\"mass_error\":{},\"momentum_error\":{},\"fractures\":{},\"kinetic_energy_change\":{},\"released_elastic_energy\":{},\"dt\":{},\"steps\":{},\"wall_seconds\":{:.3}}}",
-        test.radius,
-        test.z,
-        num(r.strength.c),
-        b,
-        num(slope),
-        num(mle),
-        num(se),
-        num(r.fitted_c),
-        num(r.fitted_c_free),
-        r.n_particles,
-        r.forces.len(),
-        num(r.mass_error),
-        num(r.momentum_error),
-        r.fractures,
-        num(r.kinetic_energy_change),
-        num(r.released_elastic_energy),
-        num(r.dt),
-        r.steps,
-        wall
-    );
+    // Non-finite values (no fit) are written as null.
+    let summary = serde_json::json!({
+        "example": "compression_test",
+        "radius": test.radius,
+        "z": test.z,
+        "c": r.strength.c,
+        "expected_slope": b,
+        "fitted_slope": slope,
+        "fitted_slope_mle": mle,
+        "slope_mle_se": se,
+        "fitted_c": r.fitted_c,
+        "fitted_c_free": r.fitted_c_free,
+        "n_particles": r.n_particles,
+        "n_broken": r.forces.len(),
+        "mass_error": r.mass_error,
+        "momentum_error": r.momentum_error,
+        "fractures": r.fractures,
+        "kinetic_energy_change": r.kinetic_energy_change,
+        "released_elastic_energy": r.released_elastic_energy,
+        "dt": r.dt,
+        "steps": r.steps,
+        "wall_seconds": wall,
+    });
+    println!("{summary}");
     ExitCode::SUCCESS
 }

@@ -16,67 +16,46 @@
 
 use glam::DVec2;
 use grist::prelude::*;
+use clap::Parser;
+use progress::Progress;
 use rand::{Rng, SeedableRng};
 
-const HELP: &str = "energy_drift: energy error of a conservative 2D scene per integrator\n\
-\n\
-USAGE: cargo run --release --example energy_drift -- [OPTIONS]\n\
-\n\
-OPTIONS:\n\
-  --steps N          steps per integrator (default 1e6; at most 1e10)\n\
-  --n N              disks (default 16; 1 to 10000)\n\
-  --every K          steps between energy samples (default 100)\n\
-  --seed S           seed of radii, places and velocities (default 3)\n\
-  --integrator NAME  verlet | gear6 | euler | all (default all)\n\
-  --help             this text\n";
+#[path = "common/progress.rs"]
+mod progress;
 
+/// Energy error of a conservative 2D scene per integrator.
+#[derive(Parser, Debug)]
+#[command(
+    name = "energy_drift",
+    override_usage = "cargo run --release --example energy_drift -- [OPTIONS]"
+)]
 struct Opts {
+    /// Steps per integrator (at most 1e10)
+    #[arg(long, value_name = "N", default_value = "1e6", value_parser = count(1e10))]
     steps: u64,
-    n: usize,
+    /// Disks (1 to 10000)
+    #[arg(long, value_name = "N", default_value = "16", value_parser = count(1e4))]
+    n: u64,
+    /// Steps between energy samples
+    #[arg(long, value_name = "K", default_value = "100", value_parser = count(1e10))]
     every: u64,
+    /// Seed of radii, places and velocities
+    #[arg(long, value_name = "S", default_value = "3", value_parser = count(1e15))]
     seed: u64,
-    integrators: Vec<String>,
+    /// Integrator
+    #[arg(long, value_name = "NAME", default_value = "all", value_parser = ["verlet", "gear6", "euler", "all"])]
+    integrator: String,
 }
 
-fn parse() -> Result<Option<Opts>, String> {
-    let mut o = Opts {
-        steps: 1_000_000,
-        n: 16,
-        every: 100,
-        seed: 3,
-        integrators: vec!["verlet".into(), "gear6".into(), "euler".into()],
-    };
-    let mut args = std::env::args().skip(1);
-    let count = |name: &str, v: Option<String>, max: f64| -> Result<f64, String> {
-        let v = v.ok_or_else(|| format!("{name} needs a value"))?;
+/// A whole number in `[1, max]`, also written as `1e6`.
+fn count(max: f64) -> impl Fn(&str) -> Result<u64, String> + Clone + Send + Sync + 'static {
+    move |v: &str| {
         v.parse::<f64>()
             .ok()
             .filter(|x| x.fract() == 0.0 && *x >= 1.0 && *x <= max)
-            .ok_or_else(|| format!("{name}: `{v}` is not a whole number in [1, {max:e}]"))
-    };
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--help" | "-h" => return Ok(None),
-            "--steps" => o.steps = count("--steps", args.next(), 1e10)? as u64,
-            "--n" => o.n = count("--n", args.next(), 1e4)? as usize,
-            "--every" => o.every = count("--every", args.next(), 1e10)? as u64,
-            "--seed" => o.seed = count("--seed", args.next(), 1e15)? as u64,
-            "--integrator" => {
-                let v = args.next().ok_or("--integrator needs a value")?;
-                o.integrators = match v.as_str() {
-                    "all" => o.integrators,
-                    "verlet" | "gear6" | "euler" => vec![v],
-                    _ => {
-                        return Err(format!(
-                            "--integrator: `{v}` is not verlet, gear6, euler or all"
-                        ))
-                    }
-                };
-            }
-            other => return Err(format!("unknown option `{other}` (see --help)")),
-        }
+            .map(|x| x as u64)
+            .ok_or_else(|| format!("not a whole number in [1, {max:e}]"))
     }
-    Ok(Some(o))
 }
 
 /// The scene's disks and the half width of its box.
@@ -102,7 +81,7 @@ fn scene(n: usize, seed: u64) -> (Vec<ParticleSpec<D2>>, f64) {
 }
 
 fn run<I: Integrator<D2>>(name: &str, integ: I, o: &Opts) -> Result<String, Error> {
-    let (specs, half) = scene(o.n, o.seed);
+    let (specs, half) = scene(o.n as usize, o.seed);
     let mut b = Simulation::<D2, _, _>::builder(PaperLaw::elastic(8.0e6), integ).particles(specs);
     for e in [DVec2::X, DVec2::Y] {
         b = b
@@ -115,6 +94,7 @@ fn run<I: Integrator<D2>>(name: &str, integ: I, o: &Opts) -> Result<String, Erro
     let (mut st, mut se, mut stt, mut ste) = (0.0, 0.0, 0.0, 0.0);
     let start = std::time::Instant::now();
     let mut done = 0;
+    let mut progress = Progress::new(&format!("energy_drift {name}"), o.steps);
     while done < o.steps {
         let chunk = o.every.min(o.steps - done);
         sim.run_steps(chunk)?;
@@ -127,36 +107,34 @@ fn run<I: Integrator<D2>>(name: &str, integ: I, o: &Opts) -> Result<String, Erro
         stt += t * t;
         ste += t * err;
         k += 1.0;
+        progress.set(done, || format!("t = {t:.4} s, max |dE|/E0 = {max:.2e}"));
     }
+    progress.finish();
     let end = (sim.total_energy() - e0) / e0;
     let slope = (k * ste - st * se) / (k * stt - st * st);
-    Ok(format!(
-        "{{\"example\":\"energy_drift\",\"integrator\":\"{name}\",\"n\":{},\"steps\":{},\"dt\":{:e},\"duration\":{:e},\"relative_change\":{:e},\"max_relative_error\":{:e},\"drift\":{:e},\"seconds\":{:.2}}}",
-        o.n,
-        o.steps,
-        sim.dt(),
-        sim.time(),
-        end,
-        max,
-        slope * sim.time(),
-        start.elapsed().as_secs_f64()
-    ))
+    Ok(serde_json::json!({
+        "example": "energy_drift",
+        "integrator": name,
+        "n": o.n,
+        "steps": o.steps,
+        "dt": sim.dt(),
+        "duration": sim.time(),
+        "relative_change": end,
+        "max_relative_error": max,
+        "drift": slope * sim.time(),
+        "seconds": start.elapsed().as_secs_f64(),
+    })
+    .to_string())
 }
 
 fn main() {
-    let o = match parse() {
-        Ok(Some(o)) => o,
-        Ok(None) => {
-            print!("{HELP}");
-            return;
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(2);
-        }
+    let o = Opts::parse();
+    let names: Vec<&str> = match o.integrator.as_str() {
+        "all" => vec!["verlet", "gear6", "euler"],
+        one => vec![one],
     };
-    for name in &o.integrators {
-        let line = match name.as_str() {
+    for name in names {
+        let line = match name {
             "verlet" => run(name, VelocityVerlet::new(), &o),
             "gear6" => run(name, Gear6::new(), &o),
             _ => run(name, SymplecticEuler, &o),

@@ -21,128 +21,85 @@ use grist::io::picture::{ColorScale, Snapshot};
 use grist::io::report::{write_observables, ReportOptions};
 use grist::io::vtk::VtkSeries;
 use grist::prelude::*;
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser};
+use progress::Progress;
 use rand::{Rng, SeedableRng};
 use std::path::PathBuf;
 use std::time::Instant;
 
-const HELP: &str = "force_chains: force chains in a settling bed of disks (CGS units)
+#[path = "common/progress.rs"]
+mod progress;
 
-Options:
-  --grains N        number of grains (default 600)
-  --duration T      simulated time in s (default 0.4; sampling starts at T/2)
-  --threshold P     chain pressure threshold in g cm s^-2 (default 1000, the paper's)
-  --angle DEG       minimal angle i-j-k in degrees (default 150, the paper's)
-  --chains T        how triples are joined: linear (non-branching chains, the paper's
-                    reading; default) or network (connected sets of triples)
-  --scale P         upper end of the snapshot's colour scale in g cm s^-2 (default 5000)
-  --seed S          random seed of radii and places (default 1)
-  --out DIR         output folder (default target/force_chains)
-  --help            this text
-
-stderr: progress. stdout: one JSON line with grains, driven, frames, chain_topology,
-chains, members, max_chain_length, mean_chain_length, fitted_a, profile_chains,
-profile_bottom_over_top, sim_time, steps, wall_seconds, outputs.";
-
+/// Force chains in a settling bed of disks (CGS units).
+#[derive(Parser, Debug)]
+#[command(
+    name = "force_chains",
+    override_usage = "cargo run --release --example force_chains -- [OPTIONS]",
+    after_help = "stderr: progress. stdout: one JSON line with grains, driven, frames, \
+chain_topology, chains, members, max_chain_length, mean_chain_length, fitted_a, \
+profile_chains, profile_bottom_over_top, sim_time, steps, wall_seconds, outputs."
+)]
 struct Opts {
-    grains: usize,
+    /// Number of grains (1 to 20000)
+    #[arg(long, value_name = "N", default_value_t = 600,
+          value_parser = clap::value_parser!(u64).range(1..=20_000))]
+    grains: u64,
+    /// Simulated time in s (sampling starts at T/2)
+    #[arg(long, value_name = "T", default_value_t = 0.4, value_parser = positive,
+          allow_negative_numbers = true)]
     duration: f64,
+    /// Chain pressure threshold in g cm s^-2 (the paper's)
+    #[arg(long, value_name = "P", default_value_t = 1000.0, value_parser = finite,
+          allow_negative_numbers = true)]
     threshold: f64,
+    /// Minimal angle i-j-k in degrees (the paper's)
+    #[arg(long, value_name = "DEG", default_value_t = 150.0, value_parser = finite,
+          allow_negative_numbers = true)]
     angle: f64,
+    /// How triples are joined: linear (non-branching chains, the paper's reading) or
+    /// network (connected sets of triples)
+    #[arg(long = "chains", value_name = "T", default_value = "linear",
+          value_parser = parse_chains)]
     topology: ChainTopology,
+    /// Upper end of the snapshot's colour scale in g cm s^-2
+    #[arg(long, value_name = "P", default_value_t = 5000.0, value_parser = positive,
+          allow_negative_numbers = true)]
     scale: f64,
+    /// Random seed of radii and places
+    #[arg(long, value_name = "S", default_value_t = 1)]
     seed: u64,
+    /// Output folder
+    #[arg(long, value_name = "DIR", default_value = "target/force_chains")]
     out: PathBuf,
 }
 
-fn parse() -> Result<Option<Opts>, String> {
-    let mut o = Opts {
-        grains: 600,
-        duration: 0.4,
-        threshold: 1000.0,
-        angle: 150.0,
-        topology: ChainTopology::Linear,
-        scale: 5000.0,
-        seed: 1,
-        out: PathBuf::from("target/force_chains"),
-    };
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        if a == "--help" || a == "-h" {
-            return Ok(None);
-        }
-        const KNOWN: [&str; 8] = [
-            "--grains",
-            "--duration",
-            "--threshold",
-            "--angle",
-            "--chains",
-            "--scale",
-            "--seed",
-            "--out",
-        ];
-        if !KNOWN.contains(&a.as_str()) {
-            return Err(format!("unknown option {a} (see --help)"));
-        }
-        let v = args
-            .next()
-            .ok_or_else(|| format!("option {a} needs a value (see --help)"))?;
-        let num = |v: &str| -> Result<f64, String> {
-            v.parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| format!("{a}: {v:?} is not a finite number"))
-        };
-        match a.as_str() {
-            "--grains" => {
-                o.grains = v
-                    .parse()
-                    .ok()
-                    .filter(|n| (1..=20_000).contains(n))
-                    .ok_or_else(|| format!("--grains: {v:?} is not a count in 1..=20000"))?;
-            }
-            "--duration" => o.duration = num(&v)?,
-            "--threshold" => o.threshold = num(&v)?,
-            "--angle" => o.angle = num(&v)?,
-            "--chains" => {
-                o.topology = ChainTopology::from_name(&v)
-                    .ok_or_else(|| format!("--chains: {v:?} is not linear or network"))?;
-            }
-            "--scale" => o.scale = num(&v)?,
-            "--seed" => {
-                o.seed = v
-                    .parse()
-                    .map_err(|_| format!("--seed: {v:?} is not an unsigned integer"))?;
-            }
-            "--out" => o.out = PathBuf::from(v),
-            _ => return Err(format!("unknown option {a} (see --help)")),
-        }
-    }
-    if o.duration <= 0.0 {
-        return Err(format!("--duration: {} must be > 0", o.duration));
-    }
-    if o.scale <= 0.0 {
-        return Err(format!("--scale: {} must be > 0", o.scale));
-    }
-    ChainParams::default()
-        .with_threshold(o.threshold)
-        .with_min_angle_deg(o.angle)
-        .validate()
-        .map_err(|e| e.to_string())?;
-    Ok(Some(o))
+fn finite(v: &str) -> Result<f64, String> {
+    v.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| "not a finite number".into())
+}
+
+fn positive(v: &str) -> Result<f64, String> {
+    finite(v).and_then(|x| if x > 0.0 { Ok(x) } else { Err("must be > 0".into()) })
+}
+
+fn parse_chains(v: &str) -> Result<ChainTopology, String> {
+    ChainTopology::from_name(v).ok_or_else(|| "not linear or network".into())
 }
 
 fn main() {
-    let opts = match parse() {
-        Ok(Some(o)) => o,
-        Ok(None) => {
-            println!("{HELP}");
-            return;
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(2);
-        }
-    };
+    let opts = Opts::parse();
+    if let Err(e) = ChainParams::default()
+        .with_threshold(opts.threshold)
+        .with_min_angle_deg(opts.angle)
+        .validate()
+    {
+        Opts::command()
+            .error(ErrorKind::ValueValidation, e.to_string())
+            .exit();
+    }
     match run(&opts) {
         Ok(json) => println!("{json}"),
         Err(e) => {
@@ -174,7 +131,7 @@ fn run(o: &Opts) -> Result<String, Box<dyn std::error::Error>> {
     }
     // Grains on a loose lattice above the floor, radii uniform in [0.05, 0.11] cm.
     let per_row = ((2.0 * half) / (2.0 * r_max + 0.01)).floor() as usize;
-    for k in 0..o.grains {
+    for k in 0..o.grains as usize {
         let (ix, iy) = (k % per_row, k / per_row);
         let jitter = rng.random_range(-0.004..0.004);
         let x = -half + r_max + 0.005 + ix as f64 * (2.0 * r_max + 0.01) + jitter;
@@ -183,7 +140,7 @@ fn run(o: &Opts) -> Result<String, Box<dyn std::error::Error>> {
         b = b.particle(ParticleSpec::new(DVec2::new(x, y), r));
     }
     let mut sim = b.build()?;
-    let height = 0.35 + (o.grains / per_row + 1) as f64 * (2.0 * r_max + 0.01);
+    let height = 0.35 + (o.grains as usize / per_row + 1) as f64 * (2.0 * r_max + 0.01);
     let grid = Grid::new([-half, 0.0], [half, 0.5 * height + 1.0], 30, 20)?;
     let config = ObservablesConfig::default()
         .with_chains(params)
@@ -210,7 +167,7 @@ fn run(o: &Opts) -> Result<String, Box<dyn std::error::Error>> {
         o.grains, floor
     );
     let wall = Instant::now();
-    let mut last = Instant::now();
+    let mut progress = Progress::new("force_chains", steps);
     for k in 1..=steps {
         sim.step()?;
         if k >= start && k % sample_every == 0 {
@@ -235,18 +192,12 @@ fn run(o: &Opts) -> Result<String, Box<dyn std::error::Error>> {
                 mean_p,
             ])?;
         }
-        if last.elapsed().as_secs_f64() > 2.0 {
-            last = Instant::now();
+        progress.set(k, || {
             let secs = wall.elapsed().as_secs_f64();
-            eprintln!(
-                "  t = {:.3} s ({:.0} %), {:.0} steps/s, ETA {:.0} s",
-                sim.time(),
-                100.0 * k as f64 / steps as f64,
-                k as f64 / secs,
-                (steps - k) as f64 * secs / k as f64
-            );
-        }
+            format!("t = {:.3} s, {:.0} steps/s", sim.time(), k as f64 / secs)
+        });
     }
+    progress.finish();
     let secs = wall.elapsed().as_secs_f64();
     let frame = sim.frame();
     let chains = obs.sample(&frame).clone();
@@ -276,9 +227,6 @@ fn run(o: &Opts) -> Result<String, Box<dyn std::error::Error>> {
         &obs,
         &ReportOptions::default(),
     )?);
-    let fit = obs
-        .fit()
-        .map_or("null".to_string(), |f| format!("{:e}", f.a));
     let rows = obs.statistics().rows();
     let counted: u64 = rows.iter().map(|r| r.1).sum();
     let mean_len =
@@ -287,23 +235,28 @@ fn run(o: &Opts) -> Result<String, Box<dyn std::error::Error>> {
         .profile()
         .normalised_to_top()
         .and_then(|v| v.last().copied())
-        .filter(|x| x.is_finite())
-        .map_or("null".to_string(), |x| format!("{x:.4}"));
-    let list = outputs
+        .filter(|x| x.is_finite());
+    let list: Vec<String> = outputs
         .iter()
-        .map(|p| format!("\"{}\"", p.display().to_string().replace('\\', "/")))
-        .collect::<Vec<_>>()
-        .join(",");
-    Ok(format!(
-        "{{\"example\":\"force_chains\",\"grains\":{},\"driven\":{floor},\"frames\":{},\"chain_topology\":\"{}\",\"chains\":{},\"members\":{},\"max_chain_length\":{},\"mean_chain_length\":{mean_len:.3},\"fitted_a\":{fit},\"profile_chains\":{},\"profile_bottom_over_top\":{ratio},\"sim_time\":{:.6},\"steps\":{},\"wall_seconds\":{secs:.2},\"outputs\":[{list}]}}",
-        o.grains,
-        obs.frames(),
-        o.topology.name(),
-        chains.len(),
-        chains.member_count(),
-        obs.statistics().max_length(),
-        obs.profile().chains(),
-        sim.time(),
-        sim.steps()
-    ))
+        .map(|p| p.display().to_string().replace('\\', "/"))
+        .collect();
+    Ok(serde_json::json!({
+        "example": "force_chains",
+        "grains": o.grains,
+        "driven": floor,
+        "frames": obs.frames(),
+        "chain_topology": o.topology.name(),
+        "chains": chains.len(),
+        "members": chains.member_count(),
+        "max_chain_length": obs.statistics().max_length(),
+        "mean_chain_length": mean_len,
+        "fitted_a": obs.fit().map(|f| f.a),
+        "profile_chains": obs.profile().chains(),
+        "profile_bottom_over_top": ratio,
+        "sim_time": sim.time(),
+        "steps": sim.steps(),
+        "wall_seconds": secs,
+        "outputs": list,
+    })
+    .to_string())
 }

@@ -14,16 +14,34 @@
 use glam::DVec2;
 use grist::prelude::*;
 use grist::Cylinder;
+use clap::{Parser, ValueEnum};
+use progress::Progress;
 use rand::{Rng, SeedableRng};
 
-const HELP: &str = "long_run: 1e6-step dissipative drum, checks mass, finiteness, energy bound\n\
-\n\
-USAGE: cargo run --release --example long_run -- [OPTIONS]\n\
-\n\
-OPTIONS:\n\
-  --steps N                     steps to run (default 1000000)\n\
-  --integrator gear6|verlet|euler  (default gear6)\n\
-  --help                        this text\n";
+#[path = "common/progress.rs"]
+mod progress;
+
+/// 1e6-step dissipative drum: checks mass, finiteness and an energy bound.
+#[derive(Parser, Debug)]
+#[command(
+    name = "long_run",
+    override_usage = "cargo run --release --example long_run -- [OPTIONS]"
+)]
+struct Cli {
+    /// Steps to run
+    #[arg(long, value_name = "N", default_value_t = 1_000_000, value_parser = clap::value_parser!(u64).range(1..))]
+    steps: u64,
+    /// Integrator
+    #[arg(long, value_enum, default_value_t = Integ::Gear6)]
+    integrator: Integ,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Integ {
+    Gear6,
+    Verlet,
+    Euler,
+}
 
 const G: f64 = 981.0;
 const BIG: f64 = 1.0;
@@ -64,6 +82,7 @@ fn run<I: Integrator<D2>>(integ: I, steps: u64) -> Result<String, String> {
     let t0 = std::time::Instant::now();
     let chunk = 10_000u64.min(steps.max(1));
     let mut done = 0u64;
+    let mut progress = Progress::new("long_run", steps);
     let (mut ke_max, mut ke_sum, mut samples) = (0.0f64, 0.0, 0u64);
     while done < steps {
         let k = chunk.min(steps - done);
@@ -89,58 +108,39 @@ fn run<I: Integrator<D2>>(integ: I, steps: u64) -> Result<String, String> {
         ke_max = ke_max.max(ke);
         ke_sum += ke;
         samples += 1;
-        if done % 100_000 == 0 {
-            eprintln!(
-                "step {done}/{steps}: t = {:.4} s, KE = {ke:.4e} erg, wall {:.1} s",
-                sim.time(),
-                t0.elapsed().as_secs_f64()
-            );
-        }
+        progress.set(done, || format!("t = {:.4} s, KE = {ke:.4e} erg", sim.time()));
     }
-    Ok(format!(
-        "{{\"example\":\"long_run\",\"integrator\":\"{}\",\"steps\":{steps},\"dt\":{:e},\"sim_time\":{:.6},\"particles\":{n0},\"mass\":{m0:.12},\"mass_drift\":0,\"ke_mean\":{:.6e},\"ke_max\":{ke_max:.6e},\"ke_bound\":{bound:.6e},\"wall_s\":{:.2},\"ok\":true}}",
-        sim.integrator().name(),
-        sim.dt(),
-        sim.time(),
-        ke_sum / samples.max(1) as f64,
-        t0.elapsed().as_secs_f64()
-    ))
+    progress.finish();
+    Ok(serde_json::json!({
+        "example": "long_run",
+        "integrator": sim.integrator().name(),
+        "steps": steps,
+        "dt": sim.dt(),
+        "sim_time": sim.time(),
+        "particles": n0,
+        "mass": m0,
+        "mass_drift": 0,
+        "ke_mean": ke_sum / samples.max(1) as f64,
+        "ke_max": ke_max,
+        "ke_bound": bound,
+        "wall_s": t0.elapsed().as_secs_f64(),
+        "ok": true,
+    })
+    .to_string())
 }
 
 fn main() {
-    let mut steps = 1_000_000u64;
-    let mut integ = "gear6".to_string();
-    let mut args = std::env::args().skip(1);
-    let bad = |msg: String| -> ! {
-        eprintln!("error: {msg}\n\n{HELP}");
-        std::process::exit(2)
-    };
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--steps" => {
-                let v = args.next().unwrap_or_default();
-                steps = v
-                    .parse()
-                    .unwrap_or_else(|_| bad(format!("--steps needs a count, got `{v}`")));
-            }
-            "--integrator" => integ = args.next().unwrap_or_default(),
-            "--help" | "-h" => {
-                print!("{HELP}");
-                return;
-            }
-            other => bad(format!("unknown option `{other}`")),
-        }
-    }
-    let result = match integ.as_str() {
-        "gear6" => run(Gear6::<D2>::new(), steps),
-        "verlet" => run(VelocityVerlet::<D2>::new(), steps),
-        "euler" => run(SymplecticEuler, steps),
-        other => bad(format!("unknown integrator `{other}`")),
+    let cli = Cli::parse();
+    let result = match cli.integrator {
+        Integ::Gear6 => run(Gear6::<D2>::new(), cli.steps),
+        Integ::Verlet => run(VelocityVerlet::<D2>::new(), cli.steps),
+        Integ::Euler => run(SymplecticEuler, cli.steps),
     };
     match result {
         Ok(json) => println!("{json}"),
         Err(e) => {
-            println!("{{\"example\":\"long_run\",\"ok\":false,\"error\":\"{e}\"}}");
+            let summary = serde_json::json!({"example": "long_run", "ok": false, "error": e});
+            println!("{summary}");
             std::process::exit(1);
         }
     }

@@ -6,14 +6,16 @@
 //! ```text
 //! cargo run --release --example work_precision -- [--quick] [--out DIR]
 //! ```
-//! Writes `DIR/work_precision.csv` and `DIR/work_precision.svg`, prints a table on stderr
-//! and one JSON summary line on stdout.
+//! Writes `DIR/work_precision.csv`, the log-log panels as `DIR/work_precision.svg` and
+//! `.png` (`grist::io::picture`) and the table as `DIR/work_precision.txt`; prints the table
+//! on stderr and one JSON summary line on stdout.
 
 use glam::DVec2;
 use grist::contact::{closed_form, TouchResolved};
+use clap::Parser;
+use grist::io::picture::{Canvas, LinePlot, Rgb, Series, Shape, Style};
 use grist::prelude::*;
 use std::fmt::Write as _;
-use std::io::Write as _;
 
 const RADIUS: f64 = 0.1;
 /// Steps of free flight after a release before rebound velocities are read (Gear 6 carries
@@ -63,38 +65,19 @@ fn wall_seconds() -> f64 {
 
 // ------------------------------------------------------------------ options
 
+/// Error against CPU time per simulated second, for every integrator and law.
+#[derive(Parser, Debug)]
+#[command(
+    name = "work_precision",
+    override_usage = "cargo run --release --example work_precision -- [OPTIONS]"
+)]
 struct Options {
+    /// Fewer time steps and shorter runs (about 20 s)
+    #[arg(long)]
     quick: bool,
+    /// Output directory for work_precision.csv, .svg, .png and .txt
+    #[arg(long, value_name = "DIR", default_value = "target/work_precision")]
     out: std::path::PathBuf,
-}
-
-const HELP: &str = "work_precision: error against CPU time per simulated second\n\
-\n\
-USAGE: cargo run --release --example work_precision -- [OPTIONS]\n\
-\n\
-OPTIONS:\n\
-  --quick      fewer time steps and shorter runs (about 20 s)\n\
-  --out DIR    output directory for work_precision.csv and .svg (default target/work_precision)\n\
-  --help       this text\n";
-
-fn parse_args() -> Result<Options, String> {
-    let mut o = Options {
-        quick: false,
-        out: "target/work_precision".into(),
-    };
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--quick" => o.quick = true,
-            "--out" => o.out = args.next().ok_or("--out needs a directory")?.into(),
-            "--help" | "-h" => {
-                print!("{HELP}");
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown option `{other}`")),
-        }
-    }
-    Ok(o)
 }
 
 // ------------------------------------------------------------------ laws and integrators
@@ -969,152 +952,150 @@ fn write_csv(rows: &[Row], path: &std::path::Path) -> std::io::Result<()> {
     std::fs::write(path, s)
 }
 
-fn colour(method: &str) -> (&'static str, &'static str) {
+/// Colour of an integrator's curves; the touch-resolving variants are dashed.
+fn colour(method: &str) -> (Rgb, Style) {
     let c = if method.starts_with("gear6") {
-        "#1f77b4"
+        Rgb(31, 119, 180)
     } else if method.starts_with("verlet") {
-        "#d62728"
+        Rgb(214, 39, 40)
     } else {
-        "#2ca02c"
+        Rgb(44, 160, 44)
     };
-    let dash = if method.ends_with("+touch") {
-        "6,3"
+    let style = if method.ends_with("+touch") {
+        Style::Dashed
     } else {
-        "none"
+        Style::LineMarkers
     };
-    (c, dash)
+    (c, style)
 }
 
-/// A grid of log-log panels (error vs CPU s per simulated s), one per (problem, law).
-fn write_svg(rows: &[Row], path: &std::path::Path) -> std::io::Result<()> {
+/// Pixel size of one panel.
+const PANEL: (u32, u32) = (440, 330);
+/// Panels per row.
+const COLUMNS: u32 = 3;
+
+/// One log-log panel (error against CPU s per simulated s) of a (problem, law) pair, one
+/// curve per method; the legend only on the first panel.
+fn panel(rows: &[Row], problem: &str, law: &str, legend: bool) -> Option<LinePlot> {
+    let mut plot = LinePlot::new()
+        .title(format!("{problem} ({law})"))
+        .x_label("CPU s per simulated s")
+        .y_label("error")
+        .log_x(true)
+        .log_y(true)
+        .size(PANEL.0, PANEL.1);
+    let mut any = false;
+    for m in Method::all() {
+        let name = m.name();
+        let mut line: Vec<&Row> = rows
+            .iter()
+            .filter(|r| {
+                r.problem == problem
+                    && r.law == law
+                    && r.method == name
+                    && r.error.is_finite()
+                    && r.error > 0.0
+                    && r.cpu_per_sim_s > 0.0
+            })
+            .collect();
+        if line.is_empty() {
+            continue;
+        }
+        line.sort_by(|a, b| a.steps_per_contact.total_cmp(&b.steps_per_contact));
+        let (c, style) = colour(&name);
+        let x = line.iter().map(|r| r.cpu_per_sim_s).collect();
+        let y = line.iter().map(|r| r.error.max(1e-16)).collect();
+        let label = if legend { name } else { String::new() };
+        plot = plot.series(Series::line(label, x, y).style(style).color(c));
+        any = true;
+    }
+    any.then_some(plot)
+}
+
+/// Moves a shape by `(dx, dy)` pixels.
+fn shifted(shape: Shape, dx: f64, dy: f64) -> Shape {
+    match shape {
+        Shape::Circle { cx, cy, r, fill, stroke } => Shape::Circle {
+            cx: cx + dx,
+            cy: cy + dy,
+            r,
+            fill,
+            stroke,
+        },
+        Shape::Line { x0, y0, x1, y1, color, width } => Shape::Line {
+            x0: x0 + dx,
+            y0: y0 + dy,
+            x1: x1 + dx,
+            y1: y1 + dy,
+            color,
+            width,
+        },
+        Shape::Rect { x, y, w, h, fill } => Shape::Rect {
+            x: x + dx,
+            y: y + dy,
+            w,
+            h,
+            fill,
+        },
+        Shape::Polyline { points, color, width, dashed } => Shape::Polyline {
+            points: points.into_iter().map(|(x, y)| (x + dx, y + dy)).collect(),
+            color,
+            width,
+            dashed,
+        },
+        Shape::Text { x, y, text, size, anchor, vertical } => Shape::Text {
+            x: x + dx,
+            y: y + dy,
+            text,
+            size,
+            anchor,
+            vertical,
+        },
+    }
+}
+
+/// A grid of [`panel`]s, one per (problem, law), drawn by `grist::io::picture`.
+fn figure(rows: &[Row]) -> Result<Canvas, grist::io::OutputError> {
     let mut panels: Vec<(&str, &str)> = Vec::new();
     for r in rows {
         if !panels.contains(&(r.problem, r.law)) {
             panels.push((r.problem, r.law));
         }
     }
-    let cols = 3usize;
-    let (pw, ph) = (330.0, 250.0);
-    let rows_n = panels.len().div_ceil(cols);
-    let (w, h) = (pw * cols as f64, ph * rows_n as f64 + 40.0);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="10">"#
-    );
-    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    // Legend.
-    let mut lx = 10.0;
-    for m in Method::all() {
-        let name = m.name();
-        let (c, d) = colour(&name);
-        let _ = writeln!(
-            s,
-            r#"<line x1="{lx}" y1="15" x2="{}" y2="15" stroke="{c}" stroke-width="2" stroke-dasharray="{d}"/><text x="{}" y="19">{name}</text>"#,
-            lx + 25.0,
-            lx + 30.0
-        );
-        lx += 110.0;
-    }
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="19">x: CPU s per simulated s, y: error (log-log)</text>"#,
-        lx + 10.0
-    );
-    for (k, (problem, law)) in panels.iter().enumerate() {
-        let ox = (k % cols) as f64 * pw;
-        let oy = 40.0 + (k / cols) as f64 * ph;
-        let (x0, y0, x1, y1) = (ox + 50.0, oy + 20.0, ox + pw - 10.0, oy + ph - 35.0);
-        let pts: Vec<&Row> = rows
-            .iter()
-            .filter(|r| {
-                r.problem == *problem
-                    && r.law == *law
-                    && r.error.is_finite()
-                    && r.error > 0.0
-                    && r.cpu_per_sim_s > 0.0
-            })
-            .collect();
-        if pts.is_empty() {
-            continue;
-        }
-        let lg = |v: f64| v.log10();
-        let (mut ex0, mut ex1, mut ey0, mut ey1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for r in &pts {
-            ex0 = ex0.min(lg(r.cpu_per_sim_s));
-            ex1 = ex1.max(lg(r.cpu_per_sim_s));
-            ey0 = ey0.min(lg(r.error.max(1e-16)));
-            ey1 = ey1.max(lg(r.error));
-        }
-        let (ex0, ex1) = (ex0.floor(), ex1.ceil().max(ex0.floor() + 1.0));
-        let (ey0, ey1) = (ey0.floor(), ey1.ceil().max(ey0.floor() + 1.0));
-        let px = |v: f64| x0 + (lg(v) - ex0) / (ex1 - ex0) * (x1 - x0);
-        let py = |v: f64| y1 - (lg(v.max(1e-16)) - ey0) / (ey1 - ey0) * (y1 - y0);
-        let _ = writeln!(
-            s,
-            r##"<rect x="{x0}" y="{y0}" width="{}" height="{}" fill="none" stroke="#444"/>"##,
-            x1 - x0,
-            y1 - y0
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{}" y="{}" font-weight="bold">{problem} ({law})</text>"#,
-            x0,
-            y0 - 5.0
-        );
-        for e in (ex0 as i32)..=(ex1 as i32) {
-            let x = x0 + (f64::from(e) - ex0) / (ex1 - ex0) * (x1 - x0);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{x}" y1="{y0}" x2="{x}" y2="{y1}" stroke="#ddd"/><text x="{}" y="{}">1e{e}</text>"##,
-                x - 10.0,
-                y1 + 12.0
-            );
-        }
-        for e in (ey0 as i32)..=(ey1 as i32) {
-            let y = y1 - (f64::from(e) - ey0) / (ey1 - ey0) * (y1 - y0);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{x0}" y1="{y}" x2="{x1}" y2="{y}" stroke="#ddd"/><text x="{}" y="{}">1e{e}</text>"##,
-                x0 - 38.0,
-                y + 3.0
-            );
-        }
-        for m in Method::all() {
-            let name = m.name();
-            let mut line: Vec<&&Row> = pts.iter().filter(|r| r.method == name).collect();
-            line.sort_by(|a, b| a.steps_per_contact.total_cmp(&b.steps_per_contact));
-            if line.is_empty() {
-                continue;
-            }
-            let (c, d) = colour(&name);
-            let coords: Vec<String> = line
-                .iter()
-                .map(|r| format!("{:.1},{:.1}", px(r.cpu_per_sim_s), py(r.error)))
-                .collect();
-            let _ = writeln!(
-                s,
-                r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="1.5" stroke-dasharray="{d}"/>"#,
-                coords.join(" ")
-            );
-            for r in &line {
-                let _ = writeln!(
-                    s,
-                    r#"<circle cx="{:.1}" cy="{:.1}" r="2" fill="{c}"/>"#,
-                    px(r.cpu_per_sim_s),
-                    py(r.error)
-                );
-            }
+    let plots: Vec<LinePlot> = panels
+        .iter()
+        .enumerate()
+        .filter_map(|(k, (problem, law))| panel(rows, problem, law, k == 0))
+        .collect();
+    let n = plots.len().max(1) as u32;
+    let cols = COLUMNS.min(n);
+    let mut canvas = Canvas::new(PANEL.0 * cols, PANEL.1 * n.div_ceil(cols))?;
+    for (k, plot) in plots.iter().enumerate() {
+        let k = k as u32;
+        let (dx, dy) = (f64::from(k % cols * PANEL.0), f64::from(k / cols * PANEL.1));
+        for shape in plot.to_canvas()?.shapes {
+            canvas.push(shifted(shape, dx, dy));
         }
     }
-    s.push_str("</svg>\n");
-    std::fs::write(path, s)
+    Ok(canvas)
+}
+
+/// Writes the figure as SVG and, with the `png` feature, PNG.
+fn write_figure(rows: &[Row], svg: &std::path::Path, png: &std::path::Path) -> Result<(), String> {
+    let canvas = figure(rows).map_err(|e| e.to_string())?;
+    canvas.write_svg(svg).map_err(|e| e.to_string())?;
+    #[cfg(feature = "png")]
+    canvas.write_png(png).map_err(|e| e.to_string())?;
+    #[cfg(not(feature = "png"))]
+    let _ = png;
+    Ok(())
 }
 
 /// The output names inside `dir`.
-const OUTPUTS: [&str; 3] = [
+const OUTPUTS: [&str; 4] = [
     "work_precision.csv",
     "work_precision.svg",
+    "work_precision.png",
     "work_precision.txt",
 ];
 
@@ -1130,13 +1111,7 @@ fn check_outputs(dir: &std::path::Path) -> Result<(), String> {
 }
 
 fn main() {
-    let opts = match parse_args() {
-        Ok(o) => o,
-        Err(e) => {
-            eprintln!("error: {e}\n\n{HELP}");
-            std::process::exit(2);
-        }
-    };
+    let opts = Options::parse();
     // Check the outputs before computing (an unwritable --out used to fail only after the
     // sweeps, 14 s of work and more).
     if let Err(e) = check_outputs(&opts.out) {
@@ -1226,10 +1201,12 @@ fn main() {
             order.map_or("-".to_string(), |o| format!("{o:.2}")),
             cpu
         );
-        orders.push(format!(
-            "{{\"problem\":\"{problem}\",\"law\":\"{law}\",\"method\":\"{method}\",\"order\":{}}}",
-            order.map_or("null".to_string(), |o| format!("{o:.3}"))
-        ));
+        orders.push(serde_json::json!({
+            "problem": problem,
+            "law": law,
+            "method": method,
+            "order": order,
+        }));
     }
     eprint!("{table}");
     for n in &notes {
@@ -1241,27 +1218,28 @@ fn main() {
     }
     let csv = opts.out.join("work_precision.csv");
     let svg = opts.out.join("work_precision.svg");
+    let png = opts.out.join("work_precision.png");
     let txt = opts.out.join("work_precision.txt");
     let mut notes_txt = table.clone();
     for n in &notes {
         notes_txt.push_str(&format!("note: {n}\n"));
     }
     if let Err(e) = write_csv(&rows, &csv)
-        .and_then(|()| write_svg(&rows, &svg))
-        .and_then(|()| std::fs::write(&txt, notes_txt))
+        .map_err(|e| e.to_string())
+        .and_then(|()| write_figure(&rows, &svg, &png))
+        .and_then(|()| std::fs::write(&txt, notes_txt).map_err(|e| e.to_string()))
     {
         eprintln!("error: writing output: {e}");
         std::process::exit(1);
     }
-    let mut out = std::io::stdout().lock();
-    let _ = writeln!(
-        out,
-        "{{\"example\":\"work_precision\",\"quick\":{},\"rows\":{},\"csv\":\"{}\",\"svg\":\"{}\",\"wall_s\":{:.1},\"orders\":[{}]}}",
-        opts.quick,
-        rows.len(),
-        csv.display(),
-        svg.display(),
-        wall_seconds() - wall0,
-        orders.join(",")
-    );
+    let summary = serde_json::json!({
+        "example": "work_precision",
+        "quick": opts.quick,
+        "rows": rows.len(),
+        "csv": csv.display().to_string(),
+        "svg": svg.display().to_string(),
+        "wall_s": wall_seconds() - wall0,
+        "orders": orders,
+    });
+    println!("{summary}");
 }

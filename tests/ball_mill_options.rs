@@ -1,143 +1,141 @@
-//! The `ball_mill` example's option parsing, including bad options.
+//! The `ball_mill` example's run options: defaults, range checks naming the bad value, the
+//! mill they describe and, with `serde`, their TOML form (what `config.toml` holds).
 
 use grist::analysis::ChainTopology;
-use grist::assemblies::ball_mill::options::{parse, Command, IntegratorChoice, OptionsError};
-use grist::assemblies::ball_mill::Preset;
+use grist::assemblies::ball_mill::options::{IntegratorChoice, OptionsError, RunOptions};
+use grist::assemblies::ball_mill::{BallMill, Preset, DEFAULT_FRACTURE_FORCE};
 use std::path::PathBuf;
-
-fn run(args: &[&str]) -> grist::assemblies::ball_mill::options::RunOptions {
-    match parse(args) {
-        Ok(Command::Run(o)) => o,
-        other => panic!("expected a run for {args:?}, got {other:?}"),
-    }
-}
 
 #[test]
 fn defaults_are_the_section4_mill_with_breakage() {
-    let o = run(&[]);
+    let o = RunOptions::default();
     assert_eq!(o.preset, Preset::Section4);
     assert_eq!(o.speed, 0.64);
     assert!(o.breakage);
     assert_eq!(o.integrator, IntegratorChoice::Gear6);
     assert_eq!(o.chains, ChainTopology::Linear);
     assert_eq!(o.seed, 1);
-    assert!(o.duration > 0.0 && o.relax > 0.0);
-    assert_eq!(
-        o.strength,
-        grist::assemblies::ball_mill::DEFAULT_FRACTURE_FORCE
-    );
+    assert_eq!((o.duration, o.relax, o.snapshots), (0.3, 0.15, 4));
+    assert_eq!(o.strength, DEFAULT_FRACTURE_FORCE);
+    assert_eq!((o.checkpoint_every, &o.resume), (None, &None));
     // Outputs go under target/, never into the source tree.
-    assert!(o.out.starts_with("target"));
     assert_eq!(o.out, PathBuf::from("target/ball_mill/section4-0.64nc-s1"));
-}
-
-#[test]
-fn every_option_is_read() {
-    let o = run(&[
-        "--preset",
-        "section5",
-        "--speed",
-        "1.21",
-        "--duration=2.5",
-        "--relax",
-        "0",
-        "--seed",
-        "42",
-        "--out",
-        "/tmp/mill",
-        "--integrator",
-        "verlet",
-        "--snapshots",
-        "0",
-        "--strength",
-        "2e4",
-        "--chains",
-        "network",
-    ]);
-    assert_eq!(o.preset, Preset::Section5);
-    assert_eq!(o.speed, 1.21);
-    assert_eq!(o.duration, 2.5);
-    assert_eq!(o.relax, 0.0);
-    assert_eq!(o.seed, 42);
-    assert_eq!(o.out, PathBuf::from("/tmp/mill"));
-    assert_eq!(o.integrator, IntegratorChoice::Verlet);
-    assert_eq!(o.snapshots, 0);
-    assert_eq!(o.strength, 2e4);
-    assert_eq!(o.chains, ChainTopology::Network);
-    assert_eq!(run(&["--chains=linear"]).chains, ChainTopology::Linear);
+    assert!(o.validate().is_ok());
     // Section 5 has no breakage unless asked for.
-    assert!(!o.breakage);
-    assert!(run(&["--preset", "5", "--breakage", "on"]).breakage);
-    assert!(!run(&["--breakage", "off"]).breakage);
-    assert_eq!(
-        run(&["--integrator", "euler"]).integrator,
-        IntegratorChoice::Euler
-    );
+    let o5 = RunOptions::for_preset(Preset::Section5);
+    assert!(!o5.breakage);
+    assert_eq!(o5.out, PathBuf::from("target/ball_mill/section5-0.64nc-s1"));
 }
 
 #[test]
-fn help_wins() {
-    assert_eq!(parse(["--help"]), Ok(Command::Help));
-    assert_eq!(parse(["--speed", "0.5", "-h"]), Ok(Command::Help));
+fn the_mill_is_the_presets_with_speed_seed_and_strength() {
+    let o = RunOptions {
+        speed: 1.21,
+        seed: 42,
+        strength: 2e4,
+        ..RunOptions::for_preset(Preset::Section5)
+    };
+    let m = o.mill();
+    let expected = BallMill::section5()
+        .with_speed_fraction(1.21)
+        .with_seed(42)
+        .with_fracture_force(2e4);
+    assert_eq!(m, expected);
+    assert!(o.check_mill(&m).is_ok());
+    // A mill that says otherwise is refused by name.
+    let err = o.check_mill(&m.with_seed(7)).unwrap_err();
+    assert!(matches!(err, OptionsError::Conflict { field: "seed", .. }));
+    let err = o.check_mill(&m.with_speed_fraction(0.64)).unwrap_err();
+    assert!(err.to_string().contains("speed_fraction"), "{err}");
 }
 
 #[test]
-fn bad_options_name_what_is_wrong() {
-    let cases: &[(&[&str], &str)] = &[
-        (&["--sped", "0.5"], "--sped"),
-        (&["--speed"], "--speed"),
-        (&["--speed", "--seed", "3"], "--speed"),
-        (&["--speed", "fast"], "fast"),
-        (&["--speed", "-1"], "-1"),
-        (&["--speed", "0"], "--speed"),
-        (&["--speed", "NaN"], "NaN"),
-        (&["--duration", "inf"], "--duration"),
-        (&["--preset", "section6"], "section6"),
-        (&["--breakage", "maybe"], "maybe"),
-        (&["--seed", "-3"], "--seed"),
-        (&["--integrator", "rk4"], "rk4"),
-        (&["--snapshots", "many"], "--snapshots"),
-        (&["--strength", "0"], "--strength"),
-        (&["--chains", "tree"], "tree"),
-        (&["--out="], "--out"),
-        (&["positional"], "positional"),
+fn bad_values_name_the_option() {
+    let base = RunOptions::default();
+    let cases: Vec<(RunOptions, &str)> = vec![
+        (RunOptions { speed: 0.0, ..base.clone() }, "speed"),
+        (RunOptions { speed: -1.0, ..base.clone() }, "speed"),
+        (RunOptions { speed: 3.5, ..base.clone() }, "speed"),
+        (RunOptions { speed: f64::NAN, ..base.clone() }, "speed"),
+        (RunOptions { duration: f64::INFINITY, ..base.clone() }, "duration"),
+        (RunOptions { duration: -1.0, ..base.clone() }, "duration"),
+        (RunOptions { duration: 0.0, ..base.clone() }, "duration"),
+        (RunOptions { relax: -0.1, ..base.clone() }, "relax"),
+        (RunOptions { strength: 0.0, ..base.clone() }, "strength"),
+        (RunOptions { snapshots: 1001, ..base.clone() }, "snapshots"),
+        (RunOptions { seed: u64::MAX, ..base.clone() }, "seed"),
+        (RunOptions { checkpoint_every: Some(0.0), ..base.clone() }, "checkpoint_every"),
+        (RunOptions { out: PathBuf::new(), ..base.clone() }, "out"),
     ];
-    for (args, named) in cases {
-        let err = parse(args.iter()).expect_err(&format!("{args:?} accepted"));
-        let msg = err.to_string();
-        assert!(
-            msg.contains(named),
-            "{args:?}: message {msg:?} does not name {named}"
-        );
+    for (o, named) in cases {
+        let msg = o.validate().expect_err(named).to_string();
+        assert!(msg.contains(&format!("`{named}`")), "{msg:?} does not name {named}");
     }
-    assert!(matches!(parse(["--x"]), Err(OptionsError::Unknown(_))));
-    assert!(matches!(
-        parse(["--seed"]),
-        Err(OptionsError::MissingValue(_))
-    ));
+    // The edges of the ranges are accepted.
+    for o in [
+        RunOptions { relax: 0.0, speed: 3.0, snapshots: 1000, ..base.clone() },
+        RunOptions { seed: i64::MAX as u64, duration: 1000.0, ..base.clone() },
+    ] {
+        assert_eq!(o.validate(), Ok(()));
+    }
 }
 
-#[test]
-fn checkpoint_options_are_read_and_bad_ones_named() {
-    let o = run(&[]);
-    assert_eq!((o.checkpoint_every, o.resume), (None, None));
-    let o = run(&["--checkpoint-every", "0.05", "--resume=target/mill.ckpt"]);
-    assert_eq!(o.checkpoint_every, Some(0.05));
-    assert_eq!(o.resume, Some(PathBuf::from("target/mill.ckpt")));
-    for (args, named) in [
-        (&["--checkpoint-every", "0"][..], "--checkpoint-every"),
-        (&["--checkpoint-every", "-1"][..], "-1"),
-        (&["--checkpoint-every", "soon"][..], "soon"),
-        (&["--checkpoint-every"][..], "--checkpoint-every"),
-        (&["--resume="][..], "--resume"),
-        (&["--resume"][..], "--resume"),
-    ] {
-        let msg = parse(args.iter())
-            .expect_err(&format!("{args:?} accepted"))
-            .to_string();
-        assert!(
-            msg.contains(named),
-            "{args:?}: {msg:?} does not name {named}"
-        );
+#[cfg(feature = "serde")]
+mod toml_form {
+    use super::*;
+
+    /// What the example writes: `[run]` and the full `[mill]`.
+    #[derive(serde::Serialize, serde::Deserialize, PartialEq, Debug)]
+    struct File {
+        run: RunOptions,
+        mill: BallMill,
+    }
+
+    #[test]
+    fn options_and_mill_round_trip_bit_for_bit() {
+        for preset in [Preset::Section4, Preset::Section5] {
+            let run = RunOptions {
+                speed: 0.1 + 0.2, // 0.30000000000000004: every bit must survive
+                checkpoint_every: Some(0.05),
+                chains: ChainTopology::Network,
+                integrator: IntegratorChoice::Verlet,
+                ..RunOptions::for_preset(preset)
+            };
+            let mill = run.mill().with_min_radius(0.02).scaled(2.5);
+            let file = File { run, mill };
+            let text = toml::to_string(&file).expect("serialise");
+            let back: File = toml::from_str(&text).expect("parse back");
+            // `out` is not written: it comes back empty (the example sets its own).
+            assert_eq!(back.run.out, PathBuf::new());
+            let File { mut run, mill } = file;
+            run.out = PathBuf::new();
+            assert_eq!(back, File { run, mill }, "{text}");
+            assert_eq!(back.run.speed.to_bits(), (0.1f64 + 0.2).to_bits());
+        }
+    }
+
+    #[test]
+    fn the_shipped_configs_load_and_are_their_presets() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/configs");
+        for (name, preset) in [("section4.toml", Preset::Section4), ("section5.toml", Preset::Section5)] {
+            let text = std::fs::read_to_string(dir.join(name)).expect(name);
+            let table: toml::Table = toml::from_str(&text).expect(name);
+            let run: RunOptions = table["run"].clone().try_into().expect(name);
+            assert_eq!(run.preset, preset, "{name}");
+            assert_eq!(run.validate(), Ok(()), "{name}");
+            let mill: BallMill = table["mill"].clone().try_into().expect(name);
+            assert_eq!(mill, run.mill(), "{name}: [mill] is not the preset's");
+        }
+    }
+
+    #[test]
+    fn unknown_keys_and_bad_names_are_refused_by_name() {
+        let good = toml::to_string(&RunOptions::default()).expect("serialise");
+        let typo = good.replace("duration", "durration");
+        let err = toml::from_str::<RunOptions>(&typo).unwrap_err().to_string();
+        assert!(err.contains("durration"), "{err}");
+        let bad = good.replace("\"gear6\"", "\"rk4\"");
+        let err = toml::from_str::<RunOptions>(&bad).unwrap_err().to_string();
+        assert!(err.contains("rk4"), "{err}");
     }
 }

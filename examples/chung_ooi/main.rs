@@ -14,56 +14,40 @@ mod reference;
 mod shot;
 mod suite;
 
+use clap::Parser;
 use grist::io::picture::{LinePlot, Rgb, Series, Style};
 use grist::prelude::*;
 use std::fmt::Write as _;
+use progress::Progress;
 use suite::*;
 
-const HELP: &str = r"chung_ooi: Chung & Ooi (2011) test 4 curves, grist against theory
+#[path = "../common/progress.rs"]
+mod progress;
 
-USAGE: cargo run --release --example chung_ooi -- [OPTIONS]
-
-OPTIONS:
-  --out DIR    output directory for the PNG pictures and chung_ooi.csv (default target/chung_ooi)
-  --steps N    grist's finer resolution, steps per contact (default 100; 25 is also drawn)
-  --quick      every 4th angle and a 4x coarser reference
-  --help       this text
-";
-
+/// Chung & Ooi (2011) test 4 curves, grist against theory.
+#[derive(Parser, Debug)]
+#[command(
+    name = "chung_ooi",
+    override_usage = "cargo run --release --example chung_ooi -- [OPTIONS]"
+)]
 struct Options {
+    /// Output directory for the PNG pictures and chung_ooi.csv
+    #[arg(long, value_name = "DIR", default_value = "target/chung_ooi")]
     out: std::path::PathBuf,
+    /// grist's finer resolution, steps per contact, at least 5 (25 is also drawn)
+    #[arg(long, value_name = "N", default_value_t = 100.0, value_parser = at_least_5,
+          allow_negative_numbers = true)]
     steps: f64,
+    /// Every 4th angle and a 4x coarser reference
+    #[arg(long)]
     quick: bool,
 }
 
-fn parse_args() -> Result<Options, String> {
-    let mut o = Options {
-        out: "target/chung_ooi".into(),
-        steps: 100.0,
-        quick: false,
-    };
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--out" => o.out = args.next().ok_or("--out needs a directory")?.into(),
-            "--steps" => {
-                let v = args.next().ok_or("--steps needs a number")?;
-                o.steps = v
-                    .parse()
-                    .map_err(|_| format!("--steps: `{v}` is not a number"))?;
-                if !(o.steps.is_finite() && o.steps >= 5.0) {
-                    return Err(format!("--steps: {v} (expected a number >= 5)"));
-                }
-            }
-            "--quick" => o.quick = true,
-            "--help" | "-h" => {
-                print!("{HELP}");
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown option `{other}`")),
-        }
-    }
-    Ok(o)
+fn at_least_5(v: &str) -> Result<f64, String> {
+    v.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite() && *x >= 5.0)
+        .ok_or_else(|| "expected a number >= 5".into())
 }
 
 /// One curve set: reference, rigid theory and grist at two resolutions, per angle.
@@ -83,6 +67,7 @@ fn curves<D: Dim>(
     angles: &[f64],
     ref_steps: u32,
     steps: (f64, f64),
+    progress: &mut Progress,
 ) -> Result<Curves, String> {
     let mut c = Curves {
         label: label.to_string(),
@@ -113,6 +98,7 @@ fn curves<D: Dim>(
             steps.1,
         )?);
         c.reference.push(r);
+        progress.inc(|| format!("{label} {deg} degrees"));
     }
     Ok(c)
 }
@@ -211,12 +197,15 @@ fn run(o: &Options) -> Result<String, String> {
     };
     let (b_ox, hm_ox) = mindlin(&AL_OXIDE);
     let (b_al, hm_al) = mindlin(&AL_ALLOY);
-    let ox = curves::<D3>("Al oxide", &hm_ox, &b_ox, &angles, ref_steps, steps)?;
-    let al = curves::<D3>("Al alloy", &hm_al, &b_al, &angles, ref_steps, steps)?;
+    let mut progress = Progress::new("chung_ooi", 4 * angles.len() as u64);
+    let p = &mut progress;
+    let ox = curves::<D3>("Al oxide", &hm_ox, &b_ox, &angles, ref_steps, steps, p)?;
+    let al = curves::<D3>("Al alloy", &hm_al, &b_al, &angles, ref_steps, steps, p)?;
     let cs3 = Law::CundallStrack(cundall_strack::<D3>(&wall, 1e-5, 0.98, 0.092));
     let cs2 = Law::CundallStrack(cundall_strack::<D2>(&wall, 1e-5, 0.98, 0.092));
-    let c3 = curves::<D3>("CS sphere", &cs3, &wall, &angles, ref_steps, steps)?;
-    let c2 = curves::<D2>("CS disk", &cs2, &wall, &angles, ref_steps, steps)?;
+    let c3 = curves::<D3>("CS sphere", &cs3, &wall, &angles, ref_steps, steps, p)?;
+    let c2 = curves::<D2>("CS disk", &cs2, &wall, &angles, ref_steps, steps, p)?;
+    progress.finish();
 
     let png = |p: LinePlot, name: &str| {
         p.render_png(o.out.join(name))
@@ -300,28 +289,25 @@ fn run(o: &Options) -> Result<String, String> {
         )
     };
     let (r25, b25, g25, gb25) = at(&ox, 25.0);
-    Ok(format!(
-        "{{\"example\":\"chung_ooi\",\"angles\":{},\"steps\":[{},{}],\"reference_steps\":{ref_steps},\
-         \"max_abs_err_e_t\":[{:.3e},{:.3e}],\"al_oxide_25deg\":{{\"e_t_reference\":{r25:.5},\
-         \"rebound_reference\":{b25:.4},\"e_t_grist\":{g25:.5},\"rebound_grist\":{gb25:.4}}},\
-         \"out\":\"{}\"}}",
-        angles.len(),
-        steps.0,
-        steps.1,
-        worst[0],
-        worst[1],
-        o.out.display()
-    ))
+    Ok(serde_json::json!({
+        "example": "chung_ooi",
+        "angles": angles.len(),
+        "steps": [steps.0, steps.1],
+        "reference_steps": ref_steps,
+        "max_abs_err_e_t": worst,
+        "al_oxide_25deg": {
+            "e_t_reference": r25,
+            "rebound_reference": b25,
+            "e_t_grist": g25,
+            "rebound_grist": gb25,
+        },
+        "out": o.out.display().to_string(),
+    })
+    .to_string())
 }
 
 fn main() {
-    let o = match parse_args() {
-        Ok(o) => o,
-        Err(e) => {
-            eprintln!("chung_ooi: {e}\n\n{HELP}");
-            std::process::exit(2);
-        }
-    };
+    let o = Options::parse();
     match run(&o) {
         Ok(json) => println!("{json}"),
         Err(e) => {

@@ -12,41 +12,86 @@ mod impact;
 use grist::contact::{closed_form, TouchResolved};
 use grist::prelude::*;
 use impact::{Impact, Outcome, Partner, Release};
+use clap::Parser;
 use std::process::ExitCode;
 
-const USAGE: &str = "\
-collision: one disk (or sphere) hits an equal free body or a plane wall; prints one JSON line.
-
-USAGE: cargo run --release --example collision -- [OPTIONS]
-
-OPTIONS (paper parameters, CGS units):
-  --dim 2|3                       disks (default) or spheres
-  --r1 CM                         radius of the moving body (default 0.1)
-  --r2 CM                         radius of the partner body (default: r1)
-  --rho G_PER_CM3                 density (default 2.5)
-  --thickness CM                  disk thickness in 2D (default 1)
-  --speed CM_PER_S                approach speed (default 10)
-  --angle DEG                     incidence angle from the normal, in [0, 90) (default 0)
-  --partner disk|wall             free body at rest (default) or the plane y = 0
-  --law paper|history             PaperLaw (Eq. 4-5, default) or CundallStrack
-  --integrator gear6|verlet|euler (default gear6)
-  --normal literal|clamped        attractive dashpot allowed (default) or F_N >= 0
-  --lever radius|contact          lever arm R_i (default) or R_i - xi/2
-  --gamma-n PER_S                 normal damping rate (default 800; 0 = elastic)
-  --dt S                          time step (exclusive with --steps-per-contact)
-  --steps-per-contact N           steps per closed-form contact time (default 50)
-  --touch-phase F                 fraction of a step at which the bodies touch (default 0.5)
-  --touch                         wrap the law in TouchResolved (touch and release resolved)
-  --help                          this text
-
-Body 1 arrives with velocity (v sin(angle), -v cos(angle)); the touch normal is +y.
-Touch and release instants are interpolated inside the step. With an integer
---steps-per-contact the release falls at the same phase of a step as the touch, and the
-first-order e_n errors of the dashpot's two force jumps cancel (literal law); a non-integer
-value (e.g. 50.5 with --touch-phase 0.3) shows the generic first-order error (docs/accuracy.md).
-Output keys: e_n, t_contact (s), max_overlap (cm), vn_out, vt_out (cm/s), omega_out (rad/s,
-about z), steps, dt (s), the closed forms e_n_closed, t_contact_closed, max_overlap_closed and
-the relative errors e_n_rel_error, t_contact_rel_error.";
+/// One disk (or sphere) hits an equal free body or a plane wall; prints one JSON line.
+/// Paper parameters, CGS units.
+#[derive(Parser, Clone, Debug)]
+#[command(
+    name = "collision",
+    override_usage = "cargo run --release --example collision -- [OPTIONS]",
+    after_help = "Body 1 arrives with velocity (v sin(angle), -v cos(angle)); the touch normal \
+is +y. Touch and release instants are interpolated inside the step. With an integer \
+--steps-per-contact the release falls at the same phase of a step as the touch, and the \
+first-order e_n errors of the dashpot's two force jumps cancel (literal law); a non-integer \
+value (e.g. 50.5 with --touch-phase 0.3) shows the generic first-order error \
+(docs/accuracy.md).\n\nOutput keys: e_n, t_contact (s), max_overlap (cm), vn_out, vt_out \
+(cm/s), omega_out (rad/s, about z), steps, dt (s), the closed forms e_n_closed, \
+t_contact_closed, max_overlap_closed and the relative errors e_n_rel_error, \
+t_contact_rel_error."
+)]
+struct Options {
+    /// Disks (2) or spheres (3)
+    #[arg(long, value_name = "2|3", default_value_t = 2,
+          value_parser = dim)]
+    dim: usize,
+    /// Radius of the moving body in cm
+    #[arg(long, value_name = "CM", default_value_t = 0.1, value_parser = positive,
+          allow_negative_numbers = true)]
+    r1: f64,
+    /// Radius of the partner body in cm [default: r1]
+    #[arg(long, value_name = "CM", value_parser = positive, allow_negative_numbers = true)]
+    r2: Option<f64>,
+    /// Density in g/cm^3
+    #[arg(long, value_name = "G_PER_CM3", default_value_t = 2.5, value_parser = positive,
+          allow_negative_numbers = true)]
+    rho: f64,
+    /// Disk thickness in 2D, in cm
+    #[arg(long, value_name = "CM", default_value_t = 1.0, value_parser = positive,
+          allow_negative_numbers = true)]
+    thickness: f64,
+    /// Approach speed in cm/s
+    #[arg(long, value_name = "CM_PER_S", default_value_t = 10.0, value_parser = positive,
+          allow_negative_numbers = true)]
+    speed: f64,
+    /// Incidence angle from the normal in degrees, in [0, 90)
+    #[arg(long, value_name = "DEG", default_value_t = 0.0, value_parser = angle,
+          allow_negative_numbers = true)]
+    angle: f64,
+    /// Free body at rest (disk) or the plane y = 0 (wall)
+    #[arg(long, value_name = "disk|wall", default_value = "disk", value_parser = partner)]
+    partner: Partner,
+    /// PaperLaw (Eq. 4-5, paper) or CundallStrack (history)
+    #[arg(long, value_name = "paper|history", default_value = "paper", value_parser = law)]
+    law: LawChoice,
+    /// Integrator: gear6, verlet or euler
+    #[arg(long, value_name = "NAME", default_value = "gear6", value_parser = integrator)]
+    integrator: IntegratorChoice,
+    /// Attractive dashpot allowed (literal) or F_N >= 0 (clamped)
+    #[arg(long, value_name = "literal|clamped", default_value = "literal", value_parser = normal)]
+    normal: NormalMode,
+    /// Lever arm R_i (radius) or R_i - xi/2 (contact)
+    #[arg(long, value_name = "radius|contact", default_value = "radius", value_parser = lever)]
+    lever: LeverArm,
+    /// Normal damping rate in 1/s, >= 0 (0 = elastic) [default: 800]
+    #[arg(long, value_name = "PER_S", value_parser = non_negative, allow_negative_numbers = true)]
+    gamma_n: Option<f64>,
+    /// Time step in s (exclusive with --steps-per-contact)
+    #[arg(long, value_name = "S", value_parser = positive, allow_negative_numbers = true,
+          conflicts_with = "steps_per_contact")]
+    dt: Option<f64>,
+    /// Steps per closed-form contact time [default: 50]
+    #[arg(long, value_name = "N", value_parser = positive, allow_negative_numbers = true)]
+    steps_per_contact: Option<f64>,
+    /// Fraction of a step at which the bodies touch, in [0, 1)
+    #[arg(long, value_name = "F", default_value_t = 0.5, value_parser = phase,
+          allow_negative_numbers = true)]
+    touch_phase: f64,
+    /// Wrap the law in TouchResolved (touch and release resolved)
+    #[arg(long)]
+    touch: bool,
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum LawChoice {
@@ -61,182 +106,89 @@ enum IntegratorChoice {
     Euler,
 }
 
-#[derive(Clone, Debug)]
-struct Options {
-    dim: usize,
-    r1: f64,
-    r2: Option<f64>,
-    rho: f64,
-    thickness: f64,
-    speed: f64,
-    angle: f64,
-    partner: Partner,
-    law: LawChoice,
-    integrator: IntegratorChoice,
-    normal: NormalMode,
-    lever: LeverArm,
-    gamma_n: Option<f64>,
-    dt: Option<f64>,
-    steps_per_contact: Option<f64>,
-    touch_phase: f64,
-    touch: bool,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Self {
-            dim: 2,
-            r1: 0.1,
-            r2: None,
-            rho: 2.5,
-            thickness: 1.0,
-            speed: 10.0,
-            angle: 0.0,
-            partner: Partner::Disk,
-            law: LawChoice::Paper,
-            integrator: IntegratorChoice::Gear6,
-            normal: NormalMode::Literal,
-            lever: LeverArm::Radius,
-            gamma_n: None,
-            dt: None,
-            steps_per_contact: None,
-            touch_phase: 0.5,
-            touch: false,
-        }
+fn dim(value: &str) -> Result<usize, String> {
+    match value {
+        "2" => Ok(2),
+        "3" => Ok(3),
+        _ => Err("expected 2 or 3".into()),
     }
 }
 
-enum Parsed {
-    Run(Options),
-    Help,
-}
-
-fn number(name: &str, value: &str) -> Result<f64, String> {
+fn number(value: &str) -> Result<f64, String> {
     value
         .parse::<f64>()
         .ok()
         .filter(|v| v.is_finite())
-        .ok_or_else(|| format!("{name}: expected a finite number, got `{value}`"))
+        .ok_or_else(|| "expected a finite number".into())
 }
 
-fn positive(name: &str, value: &str) -> Result<f64, String> {
-    let v = number(name, value)?;
-    if v > 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("{name}: expected a value > 0, got {v}"))
+fn positive(value: &str) -> Result<f64, String> {
+    number(value).and_then(|v| if v > 0.0 { Ok(v) } else { Err("expected a value > 0".into()) })
+}
+
+fn non_negative(value: &str) -> Result<f64, String> {
+    number(value).and_then(|v| if v >= 0.0 { Ok(v) } else { Err("expected a value >= 0".into()) })
+}
+
+fn angle(value: &str) -> Result<f64, String> {
+    number(value).and_then(|a| {
+        if (0.0..90.0).contains(&a) {
+            Ok(a)
+        } else {
+            Err("expected degrees in [0, 90)".into())
+        }
+    })
+}
+
+fn phase(value: &str) -> Result<f64, String> {
+    number(value).and_then(|f| {
+        if (0.0..1.0).contains(&f) {
+            Ok(f)
+        } else {
+            Err("expected [0, 1)".into())
+        }
+    })
+}
+
+fn partner(value: &str) -> Result<Partner, String> {
+    match value {
+        "disk" | "sphere" => Ok(Partner::Disk),
+        "wall" => Ok(Partner::Wall),
+        _ => Err("expected disk or wall".into()),
     }
 }
 
-fn parse(args: &[String]) -> Result<Parsed, String> {
-    let mut o = Options::default();
-    let mut k = 0;
-    while k < args.len() {
-        let flag = args[k].as_str();
-        if flag == "--help" || flag == "-h" {
-            return Ok(Parsed::Help);
-        }
-        if flag == "--touch" {
-            o.touch = true;
-            k += 1;
-            continue;
-        }
-        let value = args
-            .get(k + 1)
-            .ok_or_else(|| format!("{flag}: missing value (see --help)"))?
-            .as_str();
-        match flag {
-            "--dim" => {
-                o.dim = match value {
-                    "2" => 2,
-                    "3" => 3,
-                    _ => return Err(format!("--dim: expected 2 or 3, got `{value}`")),
-                }
-            }
-            "--r1" => o.r1 = positive(flag, value)?,
-            "--r2" => o.r2 = Some(positive(flag, value)?),
-            "--rho" => o.rho = positive(flag, value)?,
-            "--thickness" => o.thickness = positive(flag, value)?,
-            "--speed" => o.speed = positive(flag, value)?,
-            "--angle" => {
-                let a = number(flag, value)?;
-                if !(0.0..90.0).contains(&a) {
-                    return Err(format!("--angle: expected degrees in [0, 90), got {a}"));
-                }
-                o.angle = a;
-            }
-            "--partner" => {
-                o.partner = match value {
-                    "disk" | "sphere" => Partner::Disk,
-                    "wall" => Partner::Wall,
-                    _ => return Err(format!("--partner: expected disk or wall, got `{value}`")),
-                }
-            }
-            "--law" => {
-                o.law = match value {
-                    "paper" => LawChoice::Paper,
-                    "history" => LawChoice::History,
-                    _ => return Err(format!("--law: expected paper or history, got `{value}`")),
-                }
-            }
-            "--integrator" => {
-                o.integrator = match value {
-                    "gear6" => IntegratorChoice::Gear6,
-                    "verlet" => IntegratorChoice::Verlet,
-                    "euler" => IntegratorChoice::Euler,
-                    _ => {
-                        return Err(format!(
-                            "--integrator: expected gear6, verlet or euler, got `{value}`"
-                        ))
-                    }
-                }
-            }
-            "--normal" => {
-                o.normal = match value {
-                    "literal" => NormalMode::Literal,
-                    "clamped" => NormalMode::Clamped,
-                    _ => {
-                        return Err(format!(
-                            "--normal: expected literal or clamped, got `{value}`"
-                        ))
-                    }
-                }
-            }
-            "--lever" => {
-                o.lever = match value {
-                    "radius" => LeverArm::Radius,
-                    "contact" => LeverArm::ContactPoint,
-                    _ => {
-                        return Err(format!(
-                            "--lever: expected radius or contact, got `{value}`"
-                        ))
-                    }
-                }
-            }
-            "--gamma-n" => {
-                let g = number(flag, value)?;
-                if g < 0.0 {
-                    return Err(format!("--gamma-n: expected a value >= 0, got {g}"));
-                }
-                o.gamma_n = Some(g);
-            }
-            "--dt" => o.dt = Some(positive(flag, value)?),
-            "--steps-per-contact" => o.steps_per_contact = Some(positive(flag, value)?),
-            "--touch-phase" => {
-                let f = number(flag, value)?;
-                if !(0.0..1.0).contains(&f) {
-                    return Err(format!("--touch-phase: expected [0, 1), got {f}"));
-                }
-                o.touch_phase = f;
-            }
-            _ => return Err(format!("unknown option `{flag}` (see --help)")),
-        }
-        k += 2;
+fn law(value: &str) -> Result<LawChoice, String> {
+    match value {
+        "paper" => Ok(LawChoice::Paper),
+        "history" => Ok(LawChoice::History),
+        _ => Err("expected paper or history".into()),
     }
-    if o.dt.is_some() && o.steps_per_contact.is_some() {
-        return Err("--dt and --steps-per-contact are exclusive".into());
+}
+
+fn integrator(value: &str) -> Result<IntegratorChoice, String> {
+    match value {
+        "gear6" => Ok(IntegratorChoice::Gear6),
+        "verlet" => Ok(IntegratorChoice::Verlet),
+        "euler" => Ok(IntegratorChoice::Euler),
+        _ => Err("expected gear6, verlet or euler".into()),
     }
-    Ok(Parsed::Run(o))
+}
+
+fn normal(value: &str) -> Result<NormalMode, String> {
+    match value {
+        "literal" => Ok(NormalMode::Literal),
+        "clamped" => Ok(NormalMode::Clamped),
+        _ => Err("expected literal or clamped".into()),
+    }
+}
+
+fn lever(value: &str) -> Result<LeverArm, String> {
+    match value {
+        "radius" => Ok(LeverArm::Radius),
+        "contact" => Ok(LeverArm::ContactPoint),
+        _ => Err("expected radius or contact".into()),
+    }
 }
 
 /// Closed forms for the options: (t_c, e_n, max overlap).
@@ -346,54 +298,35 @@ fn run_dim<D: Dim>(o: &Options) -> Result<String, (String, u8)> {
         NormalMode::Literal => "literal",
         NormalMode::Clamped => "clamped",
     };
-    Ok(format!(
-        concat!(
-            "{{\"dim\":{},\"partner\":\"{}\",\"law\":\"{}\",\"integrator\":\"{}\",\"touch\":{},",
-            "\"normal\":\"{}\",\"angle\":{},\"speed\":{},",
-            "\"e_n\":{:e},\"t_contact\":{:e},\"max_overlap\":{:e},",
-            "\"vn_out\":{:e},\"vt_out\":{:e},\"omega_out\":{:e},\"steps\":{},\"dt\":{:e},",
-            "\"steps_per_contact\":{:e},",
-            "\"e_n_closed\":{:e},\"t_contact_closed\":{:e},\"max_overlap_closed\":{:e},",
-            "\"e_n_rel_error\":{:e},\"t_contact_rel_error\":{:e}}}"
-        ),
-        o.dim,
-        partner,
-        law,
-        integrator,
-        o.touch,
-        normal,
-        o.angle,
-        o.speed,
-        out.e_n,
-        out.t_contact,
-        out.max_overlap,
-        out.vn_out,
-        out.vt_out,
-        out.omega_out,
-        out.steps,
-        out.dt,
-        tc / out.dt,
-        en,
-        tc,
-        xi_max,
-        out.e_n / en - 1.0,
-        out.t_contact / tc - 1.0,
-    ))
+    Ok(serde_json::json!({
+        "dim": o.dim,
+        "partner": partner,
+        "law": law,
+        "integrator": integrator,
+        "touch": o.touch,
+        "normal": normal,
+        "angle": o.angle,
+        "speed": o.speed,
+        "e_n": out.e_n,
+        "t_contact": out.t_contact,
+        "max_overlap": out.max_overlap,
+        "vn_out": out.vn_out,
+        "vt_out": out.vt_out,
+        "omega_out": out.omega_out,
+        "steps": out.steps,
+        "dt": out.dt,
+        "steps_per_contact": tc / out.dt,
+        "e_n_closed": en,
+        "t_contact_closed": tc,
+        "max_overlap_closed": xi_max,
+        "e_n_rel_error": out.e_n / en - 1.0,
+        "t_contact_rel_error": out.t_contact / tc - 1.0,
+    })
+    .to_string())
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let o = match parse(&args) {
-        Ok(Parsed::Help) => {
-            println!("{USAGE}");
-            return ExitCode::SUCCESS;
-        }
-        Ok(Parsed::Run(o)) => o,
-        Err(msg) => {
-            eprintln!("collision: {msg}");
-            return ExitCode::from(2);
-        }
-    };
+    let o = Options::parse();
     let result = if o.dim == 2 {
         run_dim::<D2>(&o)
     } else {

@@ -13,162 +13,84 @@
 
 mod scenes;
 
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser};
 use grist::contact::TouchResolved;
 use grist::prelude::*;
 use grist::Integrator;
 use scenes::Scene;
 use std::time::Instant;
 
-const HELP: &str = "\
-throughput: mobile particle-steps per second of a settled 2D bed (grist vs. LAMMPS scene)
-
-USAGE: cargo run --release --example throughput -- [OPTIONS]
-
-OPTIONS:
-  --scene box|drum       box: bed in a box of plane walls; drum: the LAMMPS drum (default drum)
-  --n N                  number of mobile disks (default 1000; 2 to 1e7)
-  --steps S              timed steps (default 1e8 / N, at least 1000; at most 1e12)
-  --warm W               untimed warm-up steps at the production dt (default 2000; at
-                         most 1e12)
-  --integrator NAME      verlet | gear6 | euler (default verlet)
-  --threads T            worker threads (> 1 needs the `parallel` feature; default 1; at
-                         most 1024)
-  --lammps-data FILE     drum only: start from a LAMMPS write_data file (in.drum_prep)
-                         instead of settling in grist
-  --touch                wrap the law in TouchResolved (touch and release resolved)
-  --help                 this text
-
-OUTPUT: one JSON line with n, steps, seconds, particle_steps_per_s, contacts_per_particle,
-bytes_per_particle, integrator, threads (and scene details).";
-
-/// Largest `--n` accepted.
-const MAX_N: usize = 10_000_000;
+/// Largest `--n` accepted (about 3 GB of particle and pair storage).
+const MAX_N: f64 = 1e7;
 /// Largest `--steps` / `--warm` accepted.
-const MAX_STEPS: u64 = 1_000_000_000_000;
+const MAX_STEPS: f64 = 1e12;
 /// Largest `--threads` accepted.
-const MAX_THREADS: usize = 1024;
+const MAX_THREADS: f64 = 1024.0;
 
-#[derive(Clone, Debug)]
+/// Mobile particle-steps per second of a settled 2D bed (grist vs. LAMMPS scene).
+#[derive(Parser, Clone, Debug)]
+#[command(
+    name = "throughput",
+    override_usage = "cargo run --release --example throughput -- [OPTIONS]",
+    after_help = "OUTPUT: one JSON line with n, steps, seconds, particle_steps_per_s, \
+contacts_per_particle, bytes_per_particle, integrator, threads (and scene details)."
+)]
 struct Options {
+    /// box: bed in a box of plane walls; drum: the LAMMPS drum
+    #[arg(long, value_name = "box|drum", default_value = "drum", value_parser = ["box", "drum"])]
     scene: String,
-    n: usize,
+    /// Number of mobile disks (2 to 1e7)
+    #[arg(long, value_name = "N", default_value = "1000", value_parser = whole(2.0, MAX_N))]
+    n: u64,
+    /// Timed steps (at most 1e12) [default: 1e8 / N, at least 1000]
+    #[arg(long, value_name = "S", value_parser = whole(0.0, MAX_STEPS))]
     steps: Option<u64>,
+    /// Untimed warm-up steps at the production dt (at most 1e12)
+    #[arg(long, value_name = "W", default_value = "2000", value_parser = whole(0.0, MAX_STEPS))]
     warm: u64,
+    /// verlet | gear6 | euler
+    #[arg(long, value_name = "NAME", default_value = "verlet",
+          value_parser = ["verlet", "gear6", "euler"])]
     integrator: String,
-    threads: usize,
+    /// Worker threads (> 1 needs the `parallel` feature; at most 1024)
+    #[arg(long, value_name = "T", default_value = "1", value_parser = whole(1.0, MAX_THREADS))]
+    threads: u64,
+    /// Drum only: start from a LAMMPS write_data file (in.drum_prep) instead of settling in
+    /// grist
+    #[arg(long, value_name = "FILE")]
     lammps_data: Option<String>,
+    /// Wrap the law in TouchResolved (touch and release resolved)
+    #[arg(long)]
     touch: bool,
 }
 
-/// `v` when at most `max`, else the error naming the option and the bound (checked before
-/// the value is cast, so that `--n 1e30` is reported as 1e30).
-fn bounded(name: &str, v: f64, max: f64) -> Result<f64, String> {
-    if v > max {
-        Err(format!("option {name}: {v:e} is above the bound {max:e}"))
-    } else {
-        Ok(v)
+/// A whole number in `[min, max]`, also written as `1e6`; checked before it is cast, so
+/// that `--n 1e30` is reported as such (it used to run out of memory after a long
+/// silence, `--steps 1e30` to saturate to a run that never ends).
+fn whole(min: f64, max: f64) -> impl Fn(&str) -> Result<u64, String> + Clone + Send + Sync {
+    move |v: &str| {
+        v.parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite() && x.fract() == 0.0 && *x >= min && *x <= max)
+            .map(|x| x as u64)
+            .ok_or_else(|| format!("expected a whole number in [{min}, {max:e}]"))
     }
-}
-
-fn parse(args: &[String]) -> Result<Option<Options>, String> {
-    let mut o = Options {
-        scene: "drum".into(),
-        n: 1000,
-        steps: None,
-        warm: 2000,
-        integrator: "verlet".into(),
-        threads: 1,
-        lammps_data: None,
-        touch: false,
-    };
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = |name: &str| {
-            it.next()
-                .cloned()
-                .ok_or_else(|| format!("option {name} needs a value"))
-        };
-        let num = |name: &str, v: String| {
-            v.parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite() && *x >= 0.0 && x.fract() == 0.0)
-                .ok_or_else(|| format!("option {name}: `{v}` is not a non-negative integer"))
-        };
-        match a.as_str() {
-            "--help" | "-h" => return Ok(None),
-            "--touch" => o.touch = true,
-            "--scene" => {
-                o.scene = value(a)?;
-                if o.scene != "box" && o.scene != "drum" {
-                    return Err(format!("--scene must be box or drum, not `{}`", o.scene));
-                }
-            }
-            "--n" => o.n = bounded(a, num(a, value(a)?)?, MAX_N as f64)? as usize,
-            "--steps" => o.steps = Some(bounded(a, num(a, value(a)?)?, MAX_STEPS as f64)? as u64),
-            "--warm" => o.warm = bounded(a, num(a, value(a)?)?, MAX_STEPS as f64)? as u64,
-            "--integrator" => {
-                o.integrator = value(a)?;
-                if !["verlet", "gear6", "euler"].contains(&o.integrator.as_str()) {
-                    return Err(format!(
-                        "--integrator must be verlet, gear6 or euler, not `{}`",
-                        o.integrator
-                    ));
-                }
-            }
-            "--threads" => {
-                o.threads = bounded(a, num(a, value(a)?)?, MAX_THREADS as f64)? as usize;
-            }
-            "--lammps-data" => o.lammps_data = Some(value(a)?),
-            other => return Err(format!("unknown option `{other}` (see --help)")),
-        }
-    }
-    if o.n < 2 {
-        return Err("--n must be at least 2".into());
-    }
-    // Bounds checked before anything is allocated or run: `--n 1e30` used to run out of
-    // memory after a long silence, `--steps 1e30` to saturate to a run that never ends.
-    if o.n > MAX_N {
-        return Err(format!(
-            "--n {} is above the bound {MAX_N} (about 3 GB of particle and pair storage)",
-            o.n
-        ));
-    }
-    for (name, v) in [("--steps", o.steps.unwrap_or(0)), ("--warm", o.warm)] {
-        if v > MAX_STEPS {
-            return Err(format!("{name} {v} is above the bound {MAX_STEPS}"));
-        }
-    }
-    if o.threads == 0 {
-        return Err("--threads must be at least 1".into());
-    }
-    if o.threads > MAX_THREADS {
-        return Err(format!(
-            "--threads {} is above the bound {MAX_THREADS}",
-            o.threads
-        ));
-    }
-    if o.threads > 1 && !cfg!(feature = "parallel") {
-        return Err("--threads > 1 needs the `parallel` feature (--features parallel)".into());
-    }
-    if o.lammps_data.is_some() && o.scene != "drum" {
-        return Err("--lammps-data applies to --scene drum only".into());
-    }
-    Ok(Some(o))
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let opts = match parse(&args) {
-        Ok(Some(o)) => o,
-        Ok(None) => {
-            println!("{HELP}");
-            return;
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(2);
-        }
+    let opts = Options::parse();
+    let usage = |msg: &str| -> ! {
+        Options::command()
+            .error(ErrorKind::ArgumentConflict, msg)
+            .exit()
     };
+    if opts.threads > 1 && !cfg!(feature = "parallel") {
+        usage("--threads > 1 needs the `parallel` feature (--features parallel)");
+    }
+    if opts.lammps_data.is_some() && opts.scene != "drum" {
+        usage("--lammps-data applies to --scene drum only");
+    }
     if let Err(e) = run_with_threads(&opts) {
         eprintln!("error: {e}");
         std::process::exit(1);
@@ -178,7 +100,7 @@ fn main() {
 #[cfg(feature = "parallel")]
 fn run_with_threads(opts: &Options) -> Result<(), String> {
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.threads)
+        .num_threads(opts.threads as usize)
         .build()
         .map_err(|e| e.to_string())?;
     pool.install(|| run(opts))
@@ -201,11 +123,12 @@ fn run(opts: &Options) -> Result<(), String> {
 }
 
 fn prepare(opts: &Options) -> Result<Scene, String> {
-    let geo = scenes::DrumGeometry::new(opts.n);
+    let n = opts.n as usize;
+    let geo = scenes::DrumGeometry::new(n);
     if let Some(path) = &opts.lammps_data {
         eprintln!("reading the settled drum from {path}");
         let scene = scenes::read_lammps_data(path, geo.omega)?;
-        if scene.disks.len() != opts.n || scene.wall_disks.len() != geo.n_wall {
+        if scene.disks.len() != n || scene.wall_disks.len() != geo.n_wall {
             return Err(format!(
                 "{path} holds {} mobile and {} wall disks, expected {} and {}",
                 scene.disks.len(),
@@ -217,9 +140,9 @@ fn prepare(opts: &Options) -> Result<Scene, String> {
         return Ok(scene);
     }
     let initial = if opts.scene == "drum" {
-        scenes::drum_initial(opts.n)?
+        scenes::drum_initial(n)?
     } else {
-        scenes::box_initial(opts.n)
+        scenes::box_initial(n)
     };
     scenes::settle(&initial, |phase, steps| {
         eprintln!("{phase}: {steps} steps at dt = {} s", scenes::DT_PREP);
@@ -284,27 +207,24 @@ fn bench_law<L: ContactLaw<D2>, I: Integrator<D2>>(
         z += scenes::contacts_per_particle(&sim) / 10.0;
     }
     let bytes = sim.heap_bytes() as f64 / sim.particles().len() as f64;
-    println!(
-        "{{\"scene\":\"{}\",\"n\":{},\"n_wall\":{},\"steps\":{},\"seconds\":{:.6},\
-         \"particle_steps_per_s\":{:.6e},\"contacts_per_particle\":{:.4},\
-         \"bytes_per_particle\":{:.1},\"integrator\":\"{}\",\"touch\":{},\"threads\":{},\"dt\":{:e},\
-         \"rebuilds\":{},\"prep_seconds\":{:.3},\"state_hash\":\"{:016x}\"}}",
-        opts.scene,
-        n_free,
-        sim.particles().len() - n_free,
-        steps,
-        seconds,
-        rate,
-        z,
-        bytes,
-        sim.integrator().name(),
-        opts.touch,
-        opts.threads,
-        sim.dt(),
-        rebuilds,
-        prep_seconds,
-        hash
-    );
+    let summary = serde_json::json!({
+        "scene": opts.scene,
+        "n": n_free,
+        "n_wall": sim.particles().len() - n_free,
+        "steps": steps,
+        "seconds": seconds,
+        "particle_steps_per_s": rate,
+        "contacts_per_particle": z,
+        "bytes_per_particle": bytes,
+        "integrator": sim.integrator().name(),
+        "touch": opts.touch,
+        "threads": opts.threads,
+        "dt": sim.dt(),
+        "rebuilds": rebuilds,
+        "prep_seconds": prep_seconds,
+        "state_hash": format!("{hash:016x}"),
+    });
+    println!("{summary}");
     Ok(())
 }
 

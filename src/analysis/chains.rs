@@ -55,6 +55,11 @@ use super::pressure::Pressures;
 
 /// How qualifying triples are joined into chains. See the [module docs](self).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum ChainTopology {
     /// Non-branching sequences of grains, straightest continuation first; a grain may be a
     /// member of several chains that cross at it. The paper's reading (default): "grains

@@ -190,6 +190,11 @@ impl DrumRim {
 /// # Ok::<(), grist::ConfigError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Lifters {
     /// Number of bars (the paper: 16); 0 for none.
     pub count: usize,

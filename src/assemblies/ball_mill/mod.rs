@@ -75,6 +75,11 @@ pub const DEFAULT_FRACTURE_FORCE: f64 = 50_000.0;
 
 /// Distribution of the grains' radii.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum RadiusDistribution {
     /// All grains have this radius (length).
     Constant(f64),
@@ -139,6 +144,11 @@ impl RadiusDistribution {
 
 /// How many grains to put in.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum GrainAmount {
     /// Draw grains until this filling degree (in `(0, 0.6]`) is reached (see the
     /// [module docs](self) for the definition and tolerance).
@@ -149,6 +159,11 @@ pub enum GrainAmount {
 
 /// How the grains are placed initially (both random, seeded, without overlap).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum Placement {
     /// Random sequential deposition with rolling (Visscher & Bolsterli 1972): each grain falls
     /// vertically at a random abscissa from just below the rim top and rolls over the rim,
@@ -165,6 +180,11 @@ pub enum Placement {
 
 /// The paper's two setups.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum Preset {
     /// Section 4: the breakage mill (about 1000 grains, 40 % fill).
     #[default]
@@ -195,6 +215,11 @@ impl Preset {
 /// Description of a ball mill; [`BallMill::build`] turns it into a [`Mill`]. All lengths in
 /// the scene's units (cm for the presets), times in s.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct BallMill {
     /// Drum radius `M`: the circle through the rim disks' centres (length).
     pub drum_radius: f64,

@@ -1,48 +1,21 @@
-//! Command-line options of the `ball_mill` example, parsed by hand (no dependency), in a
-//! testable form: [`parse`] turns arguments into a [`Command`] or an [`OptionsError`] whose
-//! message names the bad option; the example prints it with [`USAGE`] and exits with code 2.
+//! Options of one run of the `ball_mill` example, in a testable form: [`RunOptions`] holds
+//! the preset and the protocol (speed, seed, strength, relaxation and measured time,
+//! integrator, breakage, outputs), [`RunOptions::validate`] checks every value and names the
+//! bad one ([`OptionsError`]), and [`RunOptions::mill`] is the mill they describe. The
+//! example reads them from its command line (clap) and, with the `serde` feature, from a
+//! TOML file (`--config`), and writes them back next to its outputs.
 
-use super::Preset;
+use super::{BallMill, Preset};
 use crate::analysis::ChainTopology;
 use std::path::PathBuf;
 
-/// Usage text of the `ball_mill` example.
-pub const USAGE: &str = "\
-Usage: cargo run --release --example ball_mill -- [OPTIONS]
-
-Runs the paper's 2D ball mill (Buchholtz, Freund & Poeschel 2000) and writes pictures, CSV
-time series and VTK files into a folder; prints one JSON summary line on stdout and progress
-on stderr.
-
-Options:
-  --preset NAME        section4 (breakage mill, ~940 grains, 40 % fill; default) or
-                       section5 (800 grains, force chains, no breakage)
-  --speed F            drum speed as a fraction of the critical speed n_c (default 0.64)
-  --duration T         simulated time measured after relaxation, in s (default 0.3)
-  --relax T            relaxation time before measuring, in s (default 0.15; the drum
-                       speed ramps up over the first 0.1 s)
-  --seed N             seed of every random choice (default 1)
-  --out DIR            output folder (default target/ball_mill/<preset>-<speed>-s<seed>)
-  --breakage on|off    fracture grains (default: on for section4, off for section5)
-  --strength F         force in dyn at which a 0.1 cm grain breaks with 63 % probability
-                       (Weibull, Eq. 15; default 50000)
-  --integrator NAME    gear6 (the paper's, default), verlet or euler
-  --snapshots N        number of snapshot frames (PNG + VTK) written (default 4)
-  --chains TOPOLOGY    how force-chain triples are joined: linear (non-branching
-                       chains, the paper's reading; default) or network (connected
-                       sets of triples)
-  --checkpoint-every T write a checkpoint every T s of simulated time (and at the end)
-                       to <out>/checkpoint.ckpt, atomically (needs the `serde` feature)
-  --resume FILE        continue the run saved in FILE (a checkpoint of this example
-                       with the same preset, speed, seed, strength, breakage and
-                       integrator; other options are refused by name); the trajectory
-                       is bit-identical to an uninterrupted run, the series, pictures
-                       and summary cover the part after the resume
-  -h, --help           print this help and exit
-";
-
 /// Integrator chosen on the command line.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum IntegratorChoice {
     /// [`crate::Gear6`] (default).
     #[default]
@@ -54,7 +27,7 @@ pub enum IntegratorChoice {
 }
 
 impl IntegratorChoice {
-    /// Name as used on the command line.
+    /// Name as used on the command line and in files: `gear6`, `verlet`, `euler`.
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
@@ -65,247 +38,222 @@ impl IntegratorChoice {
     }
 }
 
-/// Options of one run.
+/// Options of one run. With the `serde` feature they (de)serialise as a table whose keys
+/// are the field names; `out` and `resume` are not written (where a run's outputs go and
+/// what it resumes from are not part of what it computes).
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct RunOptions {
     /// Which of the paper's mills.
     pub preset: Preset,
-    /// Drum speed as a fraction of `n_c`.
+    /// Drum speed as a fraction of `n_c`, in `(0, 3]`.
     pub speed: f64,
-    /// Measured simulated time after relaxation (s).
+    /// Measured simulated time after relaxation (s), in `(0, 1000]`.
     pub duration: f64,
-    /// Relaxation time (s).
+    /// Relaxation time (s), in `[0, 1000]`; the drum speed ramps up over its first 0.1 s.
     pub relax: f64,
-    /// Seed.
+    /// Seed of every random choice, at most `i64::MAX` (the largest TOML integer).
     pub seed: u64,
-    /// Output folder.
+    /// Output folder (not serialised).
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub out: PathBuf,
     /// Breakage on or off.
     pub breakage: bool,
     /// Integrator.
     pub integrator: IntegratorChoice,
-    /// Number of snapshot frames.
+    /// Number of snapshot frames, at most 1000.
     pub snapshots: usize,
-    /// Characteristic fracture force of a 0.1 cm grain (force units), see
+    /// Characteristic fracture force of a 0.1 cm grain (force units), in `(0, 1e12]`, see
     /// [`super::BallMill::fracture_force`].
     pub strength: f64,
     /// How force-chain triples are joined (see [`crate::analysis::chains`]).
     pub chains: ChainTopology,
-    /// Interval of simulated time between checkpoints (s), if any.
+    /// Interval of simulated time between checkpoints (s), in `(0, 1000]`, if any.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub checkpoint_every: Option<f64>,
-    /// Checkpoint file to resume from, if any.
+    /// Checkpoint file to resume from, if any (not serialised).
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub resume: Option<PathBuf>,
 }
 
-/// What the command line asks for.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Command {
-    /// Print [`USAGE`] and exit 0.
-    Help,
-    /// Run with these options.
-    Run(RunOptions),
+impl Default for RunOptions {
+    /// The section-4 mill at 0.64 `n_c`, seed 1, 0.15 s relaxation and 0.3 s measured, Gear 6,
+    /// breakage on, 4 snapshots, output under `target/ball_mill/`.
+    fn default() -> Self {
+        Self::for_preset(Preset::Section4)
+    }
 }
 
-/// A bad command line; the message names the option.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+impl RunOptions {
+    /// The defaults with `preset`: breakage on for section 4, off for section 5.
+    #[must_use]
+    pub fn for_preset(preset: Preset) -> Self {
+        let mut o = Self {
+            preset,
+            speed: 0.64,
+            duration: 0.3,
+            relax: 0.15,
+            seed: 1,
+            out: PathBuf::new(),
+            breakage: preset == Preset::Section4,
+            integrator: IntegratorChoice::Gear6,
+            snapshots: 4,
+            strength: super::DEFAULT_FRACTURE_FORCE,
+            chains: ChainTopology::default(),
+            checkpoint_every: None,
+            resume: None,
+        };
+        o.out = o.default_out();
+        o
+    }
+
+    /// The default output folder: `target/ball_mill/<preset>-<speed>nc-s<seed>`.
+    ///
+    /// ```
+    /// use grist::assemblies::ball_mill::options::RunOptions;
+    /// let o = RunOptions::default();
+    /// assert_eq!(o.default_out(), std::path::Path::new("target/ball_mill/section4-0.64nc-s1"));
+    /// ```
+    #[must_use]
+    pub fn default_out(&self) -> PathBuf {
+        PathBuf::from(format!(
+            "target/ball_mill/{}-{:.2}nc-s{}",
+            self.preset.name(),
+            self.speed,
+            self.seed
+        ))
+    }
+
+    /// Checks every value against the range in its field's documentation.
+    ///
+    /// # Errors
+    /// [`OptionsError::InvalidValue`] naming the first bad field.
+    ///
+    /// ```
+    /// use grist::assemblies::ball_mill::options::RunOptions;
+    /// let mut o = RunOptions::default();
+    /// assert!(o.validate().is_ok());
+    /// o.duration = -1.0;
+    /// assert!(o.validate().unwrap_err().to_string().contains("duration"));
+    /// ```
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        let within = |name, v: f64, lo: f64, lo_open: bool, hi: f64, expected| {
+            let above_lo = if lo_open { v > lo } else { v >= lo };
+            if v.is_finite() && above_lo && v <= hi {
+                Ok(())
+            } else {
+                Err(OptionsError::InvalidValue {
+                    option: name,
+                    value: v.to_string(),
+                    expected,
+                })
+            }
+        };
+        let seconds = "a positive number of seconds (at most 1000)";
+        within("speed", self.speed, 0.0, true, 3.0, "a number in (0, 3]")?;
+        within("duration", self.duration, 0.0, true, 1000.0, seconds)?;
+        within("relax", self.relax, 0.0, false, 1000.0, "0 or a positive number of seconds (at most 1000)")?;
+        within("strength", self.strength, 0.0, true, 1e12, "a positive force in dyn")?;
+        if let Some(t) = self.checkpoint_every {
+            within("checkpoint_every", t, 0.0, true, 1000.0, seconds)?;
+        }
+        let count = |name, v: u64, max: u64, expected| {
+            if v <= max {
+                Ok(())
+            } else {
+                Err(OptionsError::InvalidValue {
+                    option: name,
+                    value: v.to_string(),
+                    expected,
+                })
+            }
+        };
+        count("seed", self.seed, i64::MAX as u64, "an integer in [0, 2^63 - 1]")?;
+        count("snapshots", self.snapshots as u64, 1000, "an integer in [0, 1000]")?;
+        if self.out.as_os_str().is_empty() {
+            return Err(OptionsError::InvalidValue {
+                option: "out",
+                value: String::new(),
+                expected: "a folder path",
+            });
+        }
+        Ok(())
+    }
+
+    /// The mill of these options: the preset's with this speed, seed and strength.
+    #[must_use]
+    pub fn mill(&self) -> BallMill {
+        self.preset
+            .mill()
+            .with_speed_fraction(self.speed)
+            .with_seed(self.seed)
+            .with_fracture_force(self.strength)
+    }
+
+    /// `mill` (a full description, e.g. read from a file) checked against these options:
+    /// its speed, seed and fracture force must be this run's `speed`, `seed` and
+    /// `strength`, since both say the same thing.
+    ///
+    /// # Errors
+    /// [`OptionsError::Conflict`] naming the first field that differs.
+    pub fn check_mill(&self, mill: &BallMill) -> Result<(), OptionsError> {
+        let pairs = [
+            ("speed_fraction", mill.speed_fraction, "speed", self.speed),
+            ("seed", mill.seed as f64, "seed", self.seed as f64),
+            (
+                "fracture_force",
+                mill.fracture_force,
+                "strength",
+                self.strength,
+            ),
+        ];
+        for (field, m, option, o) in pairs {
+            if m.to_bits() != o.to_bits() {
+                return Err(OptionsError::Conflict {
+                    field,
+                    mill: m,
+                    option,
+                    value: o,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A bad option value; the message names the option.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum OptionsError {
-    /// An option that does not exist.
-    #[error("unknown option `{0}` (see --help)")]
-    Unknown(String),
-    /// An option given without its value.
-    #[error("option `{0}` needs a value (see --help)")]
-    MissingValue(String),
-    /// A value that cannot be used.
+    /// A value out of its range.
     #[error("invalid value `{value}` for `{option}`: expected {expected}")]
     InvalidValue {
-        /// The option.
-        option: String,
+        /// The option (its field name, also the command-line flag without `--`).
+        option: &'static str,
         /// The value given.
         value: String,
         /// What is accepted.
         expected: &'static str,
     },
-}
-
-fn number(option: &str, value: &str, min_exclusive: f64, max: f64) -> Result<f64, OptionsError> {
-    let bad = || OptionsError::InvalidValue {
-        option: option.to_string(),
-        value: value.to_string(),
-        expected: match option {
-            "--speed" => "a number in (0, 3]",
-            "--strength" => "a positive force in dyn",
-            "--checkpoint-every" => "a positive number of seconds (at most 1000)",
-            _ => "a positive number of seconds (at most 1000)",
-        },
-    };
-    let x: f64 = value.parse().map_err(|_| bad())?;
-    if x.is_finite() && x > min_exclusive && x <= max {
-        Ok(x)
-    } else {
-        Err(bad())
-    }
-}
-
-/// Parses the arguments after the program name.
-///
-/// # Errors
-/// [`OptionsError`] naming the first bad option.
-///
-/// # Examples
-/// ```
-/// use grist::assemblies::ball_mill::options::{parse, Command};
-/// let Command::Run(o) = parse(["--speed", "0.8", "--breakage", "off"])? else { panic!() };
-/// assert_eq!(o.speed, 0.8);
-/// assert!(!o.breakage);
-/// assert!(parse(["--speed", "fast"]).is_err());
-/// # Ok::<(), grist::assemblies::ball_mill::options::OptionsError>(())
-/// ```
-pub fn parse<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Result<Command, OptionsError> {
-    let args: Vec<String> = args.into_iter().map(|s| s.as_ref().to_string()).collect();
-    let mut preset = Preset::Section4;
-    let mut speed = 0.64;
-    let mut duration = 0.3;
-    let mut relax = 0.15;
-    let mut seed = 1u64;
-    let mut out: Option<PathBuf> = None;
-    let mut breakage: Option<bool> = None;
-    let mut integrator = IntegratorChoice::Gear6;
-    let mut snapshots = 4usize;
-    let mut strength = super::DEFAULT_FRACTURE_FORCE;
-    let mut chains = ChainTopology::default();
-    let mut checkpoint_every = None;
-    let mut resume = None;
-    let mut k = 0;
-    while k < args.len() {
-        let arg = args[k].as_str();
-        // Accept `--opt=value` as well as `--opt value`.
-        let (name, inline) = match arg.split_once('=') {
-            Some((n, v)) if n.starts_with("--") => (n, Some(v.to_string())),
-            _ => (arg, None),
-        };
-        if name == "-h" || name == "--help" {
-            return Ok(Command::Help);
-        }
-        let known = [
-            "--preset",
-            "--speed",
-            "--duration",
-            "--relax",
-            "--seed",
-            "--out",
-            "--breakage",
-            "--integrator",
-            "--snapshots",
-            "--strength",
-            "--chains",
-            "--checkpoint-every",
-            "--resume",
-        ];
-        if !known.contains(&name) {
-            return Err(OptionsError::Unknown(arg.to_string()));
-        }
-        let value = match inline {
-            Some(v) => v,
-            None => {
-                k += 1;
-                match args.get(k) {
-                    Some(v) if !v.starts_with("--") => v.clone(),
-                    _ => return Err(OptionsError::MissingValue(name.to_string())),
-                }
-            }
-        };
-        let invalid = |expected| OptionsError::InvalidValue {
-            option: name.to_string(),
-            value: value.clone(),
-            expected,
-        };
-        match name {
-            "--preset" => {
-                preset = match value.as_str() {
-                    "section4" | "4" => Preset::Section4,
-                    "section5" | "5" => Preset::Section5,
-                    _ => return Err(invalid("section4 or section5")),
-                }
-            }
-            "--speed" => speed = number(name, &value, 0.0, 3.0)?,
-            "--duration" => duration = number(name, &value, 0.0, 1000.0)?,
-            "--relax" => {
-                relax = if value == "0" {
-                    0.0
-                } else {
-                    number(name, &value, 0.0, 1000.0)?
-                }
-            }
-            "--strength" => strength = number(name, &value, 0.0, 1e12)?,
-            "--seed" => seed = value.parse().map_err(|_| invalid("an integer >= 0"))?,
-            "--out" => {
-                if value.is_empty() {
-                    return Err(invalid("a folder path"));
-                }
-                out = Some(PathBuf::from(value));
-            }
-            "--breakage" => {
-                breakage = Some(match value.as_str() {
-                    "on" | "true" | "yes" => true,
-                    "off" | "false" | "no" => false,
-                    _ => return Err(invalid("on or off")),
-                })
-            }
-            "--integrator" => {
-                integrator = match value.as_str() {
-                    "gear6" | "gear" => IntegratorChoice::Gear6,
-                    "verlet" => IntegratorChoice::Verlet,
-                    "euler" => IntegratorChoice::Euler,
-                    _ => return Err(invalid("gear6, verlet or euler")),
-                }
-            }
-            "--snapshots" => {
-                snapshots = value
-                    .parse()
-                    .ok()
-                    .filter(|n| *n <= 1000)
-                    .ok_or_else(|| invalid("an integer in [0, 1000]"))?;
-            }
-            "--chains" => {
-                chains =
-                    ChainTopology::from_name(&value).ok_or_else(|| invalid("linear or network"))?;
-            }
-            "--checkpoint-every" => {
-                checkpoint_every = Some(number(name, &value, 0.0, 1000.0)?);
-            }
-            "--resume" => {
-                if value.is_empty() {
-                    return Err(invalid("a checkpoint file"));
-                }
-                resume = Some(PathBuf::from(value));
-            }
-            _ => unreachable!("checked against the known options"),
-        }
-        k += 1;
-    }
-    let breakage = breakage.unwrap_or(preset == Preset::Section4);
-    let out = out.unwrap_or_else(|| {
-        PathBuf::from(format!(
-            "target/ball_mill/{}-{:.2}nc-s{}",
-            preset.name(),
-            speed,
-            seed
-        ))
-    });
-    Ok(Command::Run(RunOptions {
-        preset,
-        speed,
-        duration,
-        relax,
-        seed,
-        out,
-        breakage,
-        integrator,
-        snapshots,
-        strength,
-        chains,
-        checkpoint_every,
-        resume,
-    }))
+    /// A mill description that disagrees with the run's options.
+    #[error(
+        "the mill's `{field}` is {mill} but the run's `{option}` is {value}: give one value"
+    )]
+    Conflict {
+        /// The [`BallMill`] field.
+        field: &'static str,
+        /// Its value.
+        mill: f64,
+        /// The [`RunOptions`] field that says the same.
+        option: &'static str,
+        /// Its value.
+        value: f64,
+    },
 }
