@@ -13,8 +13,16 @@
 //! chains (Figs. 4, 9), heat maps of the lab-frame fields (Figs. 7, 12, 13), chain statistics
 //! (Figs. 10, 11), the fragment size distribution over time (Fig. 5), a drawn-power plot,
 //! CSV time series (drum torque and drawn power, grains, fractures, kinetic energy), the
-//! fracture events and a VTK series. Exit code 2 on bad
-//! options, 1 when the run fails. See `docs/ball-mill.md`.
+//! fracture events, a VTK series and (feature `serde`) the fully resolved `config.toml`.
+//! Exit code 2 on bad options, 1 when the run fails. See `docs/ball-mill.md`.
+//!
+//! Configuration files (feature `serde`): `--config FILE` loads a `[run]` table (the
+//! options) and optionally a full `[mill]`; options given on the command line override it.
+//! `--config <out>/config.toml` reruns a run bit for bit.
+//!
+//! ```text
+//! cargo run --release --features serde --example ball_mill -- --config examples/configs/section5.toml
+//! ```
 //!
 //! Checkpoints (feature `serde`): `--checkpoint-every T` writes `<out>/checkpoint.ckpt`
 //! every `T` s of simulated time and at the end; `--resume FILE` continues such a run on
@@ -28,22 +36,22 @@
 //!     --resume target/ball_mill/section4-0.64nc-s1/checkpoint.ckpt
 //! ```
 
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser};
+use grist::analysis::ChainTopology;
 use grist::analysis::{
     Bins, ChainParams, ForceChains, FragmentDistribution, Grid, Observables, ObservablesConfig,
     Pressures, SizeMeasure,
 };
-use clap::error::ErrorKind;
-use clap::{CommandFactory, Parser};
-use grist::analysis::ChainTopology;
 use grist::assemblies::ball_mill::options::{IntegratorChoice, RunOptions};
 use grist::assemblies::ball_mill::{BallMill, Mill, Preset};
-use progress::Progress;
 use grist::breakage::{WeibullBreakage, DEFAULT_SIEVE_RADIUS_CGS};
 use grist::io::picture::{ColorScale, LinePlot, Series, Snapshot};
 use grist::io::report::{write_fragments, write_observables, ReportOptions};
 use grist::io::vtk::VtkSeries;
 use grist::prelude::*;
 use grist::ParticleId;
+use progress::Progress;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -685,7 +693,6 @@ fn drive<I: Integrator<D2> + Persist, B: BreakageReport>(
         }
         report(&mill.sim, relax_left + k, free_steps);
     }
-    drop(report);
     progress.finish();
     let secs = clock.elapsed().as_secs_f64();
     let sim_time = mill.sim.time() - t0;

@@ -7,9 +7,9 @@
 //!     [--c C] [--speed 1] [--steps-per-contact 50] [--seed 1] [--no-plot]
 //! ```
 
+use clap::Parser;
 use grist::breakage::compression::CompressionTest;
 use grist::breakage::stats::weibull_plot;
-use clap::Parser;
 use progress::Progress;
 use std::process::ExitCode;
 
@@ -31,10 +31,20 @@ the test refuses."
 )]
 struct Cli {
     /// Disk radius in cm
-    #[arg(long, value_name = "R", default_value_t = 0.1, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "R",
+        default_value_t = 0.1,
+        allow_negative_numbers = true
+    )]
     radius: f64,
     /// Weibull exponent z (2: P = 1 - exp(-c R^-3 F^4), Eq. 15)
-    #[arg(long, value_name = "Z", default_value_t = 2.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "Z",
+        default_value_t = 2.0,
+        allow_negative_numbers = true
+    )]
     z: f64,
     /// Weibull constant c [default: 63 % failure of R = 0.1 cm at 5000 dyn]
     #[arg(long, value_name = "C", allow_negative_numbers = true)]
@@ -43,10 +53,20 @@ struct Cli {
     #[arg(long, value_name = "N", default_value_t = 1000)]
     n: usize,
     /// Closing speed of the gap in cm/s
-    #[arg(long, value_name = "V", default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "V",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
     speed: f64,
     /// Time steps per contact of the sieve-sized fragments
-    #[arg(long, value_name = "K", default_value_t = 50.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "K",
+        default_value_t = 50.0,
+        allow_negative_numbers = true
+    )]
     steps_per_contact: f64,
     /// Random seed
     #[arg(long, value_name = "S", default_value_t = 1)]

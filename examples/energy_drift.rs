@@ -14,9 +14,9 @@
 //! largest `|E - E0| / E0` seen, and the least-squares drift (slope of `(E - E0) / E0`
 //! against time, times the duration).
 
+use clap::Parser;
 use glam::DVec2;
 use grist::prelude::*;
-use clap::Parser;
 use progress::Progress;
 use rand::{Rng, SeedableRng};
 

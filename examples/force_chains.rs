@@ -14,6 +14,8 @@
 //!     [--out DIR]
 //! ```
 
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser};
 use glam::DVec2;
 use grist::analysis::{ChainParams, ChainTopology, Grid, Observables, ObservablesConfig};
 use grist::io::csv::CsvWriter;
@@ -21,8 +23,6 @@ use grist::io::picture::{ColorScale, Snapshot};
 use grist::io::report::{write_observables, ReportOptions};
 use grist::io::vtk::VtkSeries;
 use grist::prelude::*;
-use clap::error::ErrorKind;
-use clap::{CommandFactory, Parser};
 use progress::Progress;
 use rand::{Rng, SeedableRng};
 use std::path::PathBuf;
@@ -82,7 +82,13 @@ fn finite(v: &str) -> Result<f64, String> {
 }
 
 fn positive(v: &str) -> Result<f64, String> {
-    finite(v).and_then(|x| if x > 0.0 { Ok(x) } else { Err("must be > 0".into()) })
+    finite(v).and_then(|x| {
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err("must be > 0".into())
+        }
+    })
 }
 
 fn parse_chains(v: &str) -> Result<ChainTopology, String> {

@@ -11,10 +11,10 @@
 //! Progress on stderr, one JSON summary line on stdout; exit code 1 if a check fails, 2 on
 //! bad options.
 
+use clap::{Parser, ValueEnum};
 use glam::DVec2;
 use grist::prelude::*;
 use grist::Cylinder;
-use clap::{Parser, ValueEnum};
 use progress::Progress;
 use rand::{Rng, SeedableRng};
 
@@ -108,7 +108,9 @@ fn run<I: Integrator<D2>>(integ: I, steps: u64) -> Result<String, String> {
         ke_max = ke_max.max(ke);
         ke_sum += ke;
         samples += 1;
-        progress.set(done, || format!("t = {:.4} s, KE = {ke:.4e} erg", sim.time()));
+        progress.set(done, || {
+            format!("t = {:.4} s, KE = {ke:.4e} erg", sim.time())
+        });
     }
     progress.finish();
     Ok(serde_json::json!({

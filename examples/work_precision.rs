@@ -10,9 +10,9 @@
 //! `.png` (`grist::io::picture`) and the table as `DIR/work_precision.txt`; prints the table
 //! on stderr and one JSON summary line on stdout.
 
+use clap::Parser;
 use glam::DVec2;
 use grist::contact::{closed_form, TouchResolved};
-use clap::Parser;
 use grist::io::picture::{Canvas, LinePlot, Rgb, Series, Shape, Style};
 use grist::prelude::*;
 use std::fmt::Write as _;
@@ -1015,14 +1015,27 @@ fn panel(rows: &[Row], problem: &str, law: &str, legend: bool) -> Option<LinePlo
 /// Moves a shape by `(dx, dy)` pixels.
 fn shifted(shape: Shape, dx: f64, dy: f64) -> Shape {
     match shape {
-        Shape::Circle { cx, cy, r, fill, stroke } => Shape::Circle {
+        Shape::Circle {
+            cx,
+            cy,
+            r,
+            fill,
+            stroke,
+        } => Shape::Circle {
             cx: cx + dx,
             cy: cy + dy,
             r,
             fill,
             stroke,
         },
-        Shape::Line { x0, y0, x1, y1, color, width } => Shape::Line {
+        Shape::Line {
+            x0,
+            y0,
+            x1,
+            y1,
+            color,
+            width,
+        } => Shape::Line {
             x0: x0 + dx,
             y0: y0 + dy,
             x1: x1 + dx,
@@ -1037,13 +1050,25 @@ fn shifted(shape: Shape, dx: f64, dy: f64) -> Shape {
             h,
             fill,
         },
-        Shape::Polyline { points, color, width, dashed } => Shape::Polyline {
+        Shape::Polyline {
+            points,
+            color,
+            width,
+            dashed,
+        } => Shape::Polyline {
             points: points.into_iter().map(|(x, y)| (x + dx, y + dy)).collect(),
             color,
             width,
             dashed,
         },
-        Shape::Text { x, y, text, size, anchor, vertical } => Shape::Text {
+        Shape::Text {
+            x,
+            y,
+            text,
+            size,
+            anchor,
+            vertical,
+        } => Shape::Text {
             x: x + dx,
             y: y + dy,
             text,

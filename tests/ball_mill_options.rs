@@ -53,28 +53,118 @@ fn the_mill_is_the_presets_with_speed_seed_and_strength() {
 fn bad_values_name_the_option() {
     let base = RunOptions::default();
     let cases: Vec<(RunOptions, &str)> = vec![
-        (RunOptions { speed: 0.0, ..base.clone() }, "speed"),
-        (RunOptions { speed: -1.0, ..base.clone() }, "speed"),
-        (RunOptions { speed: 3.5, ..base.clone() }, "speed"),
-        (RunOptions { speed: f64::NAN, ..base.clone() }, "speed"),
-        (RunOptions { duration: f64::INFINITY, ..base.clone() }, "duration"),
-        (RunOptions { duration: -1.0, ..base.clone() }, "duration"),
-        (RunOptions { duration: 0.0, ..base.clone() }, "duration"),
-        (RunOptions { relax: -0.1, ..base.clone() }, "relax"),
-        (RunOptions { strength: 0.0, ..base.clone() }, "strength"),
-        (RunOptions { snapshots: 1001, ..base.clone() }, "snapshots"),
-        (RunOptions { seed: u64::MAX, ..base.clone() }, "seed"),
-        (RunOptions { checkpoint_every: Some(0.0), ..base.clone() }, "checkpoint_every"),
-        (RunOptions { out: PathBuf::new(), ..base.clone() }, "out"),
+        (
+            RunOptions {
+                speed: 0.0,
+                ..base.clone()
+            },
+            "speed",
+        ),
+        (
+            RunOptions {
+                speed: -1.0,
+                ..base.clone()
+            },
+            "speed",
+        ),
+        (
+            RunOptions {
+                speed: 3.5,
+                ..base.clone()
+            },
+            "speed",
+        ),
+        (
+            RunOptions {
+                speed: f64::NAN,
+                ..base.clone()
+            },
+            "speed",
+        ),
+        (
+            RunOptions {
+                duration: f64::INFINITY,
+                ..base.clone()
+            },
+            "duration",
+        ),
+        (
+            RunOptions {
+                duration: -1.0,
+                ..base.clone()
+            },
+            "duration",
+        ),
+        (
+            RunOptions {
+                duration: 0.0,
+                ..base.clone()
+            },
+            "duration",
+        ),
+        (
+            RunOptions {
+                relax: -0.1,
+                ..base.clone()
+            },
+            "relax",
+        ),
+        (
+            RunOptions {
+                strength: 0.0,
+                ..base.clone()
+            },
+            "strength",
+        ),
+        (
+            RunOptions {
+                snapshots: 1001,
+                ..base.clone()
+            },
+            "snapshots",
+        ),
+        (
+            RunOptions {
+                seed: u64::MAX,
+                ..base.clone()
+            },
+            "seed",
+        ),
+        (
+            RunOptions {
+                checkpoint_every: Some(0.0),
+                ..base.clone()
+            },
+            "checkpoint_every",
+        ),
+        (
+            RunOptions {
+                out: PathBuf::new(),
+                ..base.clone()
+            },
+            "out",
+        ),
     ];
     for (o, named) in cases {
         let msg = o.validate().expect_err(named).to_string();
-        assert!(msg.contains(&format!("`{named}`")), "{msg:?} does not name {named}");
+        assert!(
+            msg.contains(&format!("`{named}`")),
+            "{msg:?} does not name {named}"
+        );
     }
     // The edges of the ranges are accepted.
     for o in [
-        RunOptions { relax: 0.0, speed: 3.0, snapshots: 1000, ..base.clone() },
-        RunOptions { seed: i64::MAX as u64, duration: 1000.0, ..base.clone() },
+        RunOptions {
+            relax: 0.0,
+            speed: 3.0,
+            snapshots: 1000,
+            ..base.clone()
+        },
+        RunOptions {
+            seed: i64::MAX as u64,
+            duration: 1000.0,
+            ..base.clone()
+        },
     ] {
         assert_eq!(o.validate(), Ok(()));
     }
@@ -117,7 +207,10 @@ mod toml_form {
     #[test]
     fn the_shipped_configs_load_and_are_their_presets() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/configs");
-        for (name, preset) in [("section4.toml", Preset::Section4), ("section5.toml", Preset::Section5)] {
+        for (name, preset) in [
+            ("section4.toml", Preset::Section4),
+            ("section5.toml", Preset::Section5),
+        ] {
             let text = std::fs::read_to_string(dir.join(name)).expect(name);
             let table: toml::Table = toml::from_str(&text).expect(name);
             let run: RunOptions = table["run"].clone().try_into().expect(name);

@@ -17,8 +17,8 @@ mod suite;
 use clap::Parser;
 use grist::io::picture::{LinePlot, Rgb, Series, Style};
 use grist::prelude::*;
-use std::fmt::Write as _;
 use progress::Progress;
+use std::fmt::Write as _;
 use suite::*;
 
 #[path = "../common/progress.rs"]

@@ -9,10 +9,10 @@
 
 mod impact;
 
+use clap::Parser;
 use grist::contact::{closed_form, TouchResolved};
 use grist::prelude::*;
 use impact::{Impact, Outcome, Partner, Release};
-use clap::Parser;
 use std::process::ExitCode;
 
 /// One disk (or sphere) hits an equal free body or a plane wall; prints one JSON line.
@@ -123,11 +123,23 @@ fn number(value: &str) -> Result<f64, String> {
 }
 
 fn positive(value: &str) -> Result<f64, String> {
-    number(value).and_then(|v| if v > 0.0 { Ok(v) } else { Err("expected a value > 0".into()) })
+    number(value).and_then(|v| {
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err("expected a value > 0".into())
+        }
+    })
 }
 
 fn non_negative(value: &str) -> Result<f64, String> {
-    number(value).and_then(|v| if v >= 0.0 { Ok(v) } else { Err("expected a value >= 0".into()) })
+    number(value).and_then(|v| {
+        if v >= 0.0 {
+            Ok(v)
+        } else {
+            Err("expected a value >= 0".into())
+        }
+    })
 }
 
 fn angle(value: &str) -> Result<f64, String> {

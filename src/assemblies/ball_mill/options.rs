@@ -159,8 +159,22 @@ impl RunOptions {
         let seconds = "a positive number of seconds (at most 1000)";
         within("speed", self.speed, 0.0, true, 3.0, "a number in (0, 3]")?;
         within("duration", self.duration, 0.0, true, 1000.0, seconds)?;
-        within("relax", self.relax, 0.0, false, 1000.0, "0 or a positive number of seconds (at most 1000)")?;
-        within("strength", self.strength, 0.0, true, 1e12, "a positive force in dyn")?;
+        within(
+            "relax",
+            self.relax,
+            0.0,
+            false,
+            1000.0,
+            "0 or a positive number of seconds (at most 1000)",
+        )?;
+        within(
+            "strength",
+            self.strength,
+            0.0,
+            true,
+            1e12,
+            "a positive force in dyn",
+        )?;
         if let Some(t) = self.checkpoint_every {
             within("checkpoint_every", t, 0.0, true, 1000.0, seconds)?;
         }
@@ -175,8 +189,18 @@ impl RunOptions {
                 })
             }
         };
-        count("seed", self.seed, i64::MAX as u64, "an integer in [0, 2^63 - 1]")?;
-        count("snapshots", self.snapshots as u64, 1000, "an integer in [0, 1000]")?;
+        count(
+            "seed",
+            self.seed,
+            i64::MAX as u64,
+            "an integer in [0, 2^63 - 1]",
+        )?;
+        count(
+            "snapshots",
+            self.snapshots as u64,
+            1000,
+            "an integer in [0, 1000]",
+        )?;
         if self.out.as_os_str().is_empty() {
             return Err(OptionsError::InvalidValue {
                 option: "out",
@@ -243,9 +267,7 @@ pub enum OptionsError {
         expected: &'static str,
     },
     /// A mill description that disagrees with the run's options.
-    #[error(
-        "the mill's `{field}` is {mill} but the run's `{option}` is {value}: give one value"
-    )]
+    #[error("the mill's `{field}` is {mill} but the run's `{option}` is {value}: give one value")]
     Conflict {
         /// The [`BallMill`] field.
         field: &'static str,
