@@ -213,8 +213,15 @@ mod toml_form {
         ] {
             let text = std::fs::read_to_string(dir.join(name)).expect(name);
             let table: toml::Table = toml::from_str(&text).expect(name);
-            let run: RunOptions = table["run"].clone().try_into().expect(name);
-            assert_eq!(run.preset, preset, "{name}");
+            let mut run: RunOptions = table["run"].clone().try_into().expect(name);
+            // The file names no output folder; the example takes `--out` or the default.
+            assert_eq!(run.out, PathBuf::new());
+            run.out = run.default_out();
+            assert_eq!(
+                run,
+                RunOptions::for_preset(preset),
+                "{name}: [run] is not the defaults"
+            );
             assert_eq!(run.validate(), Ok(()), "{name}");
             let mill: BallMill = table["mill"].clone().try_into().expect(name);
             assert_eq!(mill, run.mill(), "{name}: [mill] is not the preset's");
