@@ -4,8 +4,9 @@
 # on stdout has exactly the keys listed in `examples/json_keys.txt` (nested keys as dotted
 # paths, array elements as `[]`). With the `serde` feature built in, `ball_mill` is rerun
 # from the `config.toml` its short run wrote: the series, the drum load and the JSON
-# summary (but for timings and paths) must be identical. Run after `cargo build --release --examples --all-features`
-# (about half a minute on 2 cores).
+# summary (but for timings and paths) must be identical. Run after
+# `cargo build --release --examples --all-features`
+# (under a minute on 2 cores: 35-50 s measured).
 #
 #   bash examples/check_json_keys.sh            # check against examples/json_keys.txt
 #   bash examples/check_json_keys.sh --record   # rewrite examples/json_keys.txt

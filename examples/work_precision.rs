@@ -970,17 +970,18 @@ fn colour(method: &str) -> (Rgb, Style) {
 }
 
 /// Pixel size of one panel.
-const PANEL: (u32, u32) = (440, 330);
+const PANEL: (u32, u32) = (460, 340);
 /// Panels per row.
 const COLUMNS: u32 = 3;
 
 /// One log-log panel (error against CPU s per simulated s) of a (problem, law) pair, one
-/// curve per method; the legend only on the first panel.
+/// curve per method; the problem is the title, the law is named on the y axis, the legend
+/// only on the first panel.
 fn panel(rows: &[Row], problem: &str, law: &str, legend: bool) -> Option<LinePlot> {
     let mut plot = LinePlot::new()
-        .title(format!("{problem} ({law})"))
+        .title(problem)
         .x_label("CPU s per simulated s")
-        .y_label("error")
+        .y_label(format!("error ({law})"))
         .log_x(true)
         .log_y(true)
         .size(PANEL.0, PANEL.1);
