@@ -52,12 +52,21 @@ fn main() -> std::process::ExitCode {
             let hopper = Hopper { orifice, ..base };
             let mut sim = hopper.build(PaperLaw::default())?;
             let opened = hopper.fill(&mut sim)?;
-            eprintln!("D = {orifice:.2} cm: {} grains poured, gate opens at {opened:.3} s", sim.particles().len());
+            eprintln!(
+                "D = {orifice:.2} cm: {} grains poured, gate opens at {opened:.3} s",
+                sim.particles().len()
+            );
             let out = discharge(&mut sim, 2.0)?;
-            let rate = out.steady_rate().ok_or("too few grains discharged for a rate")?;
+            let rate = out
+                .steady_rate()
+                .ok_or("too few grains discharged for a rate")?;
             // Beverloo's constant for this rate with the usual k.
-            let c = rate / (BULK_DENSITY * GRAVITY.sqrt() * (orifice - K_BEVERLOO * d).powf(EXPONENT));
-            eprintln!("  {} grains out, steady rate {rate:.3} g/s, C = {c:.3}", out.times.len());
+            let c =
+                rate / (BULK_DENSITY * GRAVITY.sqrt() * (orifice - K_BEVERLOO * d).powf(EXPONENT));
+            eprintln!(
+                "  {} grains out, steady rate {rate:.3} g/s, C = {c:.3}",
+                out.times.len()
+            );
             runs.push((orifice, out.times.len(), sim.particles().len(), rate, c));
         }
         // ANCHOR_END: run
@@ -69,12 +78,24 @@ fn main() -> std::process::ExitCode {
         eprintln!("k fitted from the two rates: {k_fit:.2} grain diameters");
         // Loose sanity checks: the wider orifice is faster, C and k are of the usual order
         // (2D experiments: C about 0.5-1.2, k about 1-2.5).
-        assert!(runs[1].3 > runs[0].3, "the wider orifice must discharge faster");
+        assert!(
+            runs[1].3 > runs[0].3,
+            "the wider orifice must discharge faster"
+        );
         for &(orifice, out, left, _, c) in &runs {
-            assert!(out >= 9 * (out + left) / 10, "D = {orifice}: {left} grains stuck");
-            assert!((0.3..3.0).contains(&c), "D = {orifice}: Beverloo C = {c} is implausible");
+            assert!(
+                out >= 9 * (out + left) / 10,
+                "D = {orifice}: {left} grains stuck"
+            );
+            assert!(
+                (0.3..3.0).contains(&c),
+                "D = {orifice}: Beverloo C = {c} is implausible"
+            );
         }
-        assert!((-1.0..4.0).contains(&k_fit), "Beverloo k = {k_fit} is implausible");
+        assert!(
+            (-1.0..4.0).contains(&k_fit),
+            "Beverloo k = {k_fit} is implausible"
+        );
         // ANCHOR_END: beverloo
         let per_width: Vec<_> = runs
             .iter()

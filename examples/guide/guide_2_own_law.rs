@@ -51,7 +51,13 @@ impl LinearRestitution {
     fn new(k: f64, e: f64, gamma_t: f64, mu: f64) -> Self {
         let l = e.ln();
         let zeta = -l / (std::f64::consts::PI.powi(2) + l * l).sqrt();
-        Self { k, zeta, gamma_t, mu, dashpot_sign: 1.0 }
+        Self {
+            k,
+            zeta,
+            gamma_t,
+            mu,
+            dashpot_sign: 1.0,
+        }
     }
     /// Dashpot rate `c / m_eff = 2 zeta omega_0` (1 / time) of a contact of mass `m_eff`.
     fn gamma_n(&self, m_eff: f64) -> f64 {
@@ -115,10 +121,14 @@ fn kit<L: ContactLaw<D2> + ContactLaw<D3>>(law: &L, cases: u32) -> Result<(), St
         })
         .map_err(|e| format!("3D pairs: {e}"))?;
     deterministic_runner(cases, 3)
-        .run(&separated_pair::<D2>(Scales::default()), |c| check_zero_force_without_overlap(law, &c))
+        .run(&separated_pair::<D2>(Scales::default()), |c| {
+            check_zero_force_without_overlap(law, &c)
+        })
         .map_err(|e| format!("separated pairs: {e}"))?;
     deterministic_runner(cases / 8 + 1, 4)
-        .run(&impact::<D2>(Scales::default()), |i| check_energy_over_contact(law, &i, 1e-6))
+        .run(&impact::<D2>(Scales::default()), |i| {
+            check_energy_over_contact(law, &i, 1e-6)
+        })
         .map_err(|e| format!("impacts: {e}"))
 }
 // ANCHOR_END: kit
@@ -130,8 +140,12 @@ fn restitution(law: &LinearRestitution, r1: f64, r2: f64) -> Result<f64, Error> 
     let gap = 1e-3;
     let mut sim = Simulation::<D2, _, _>::builder(law.clone(), VelocityVerlet::new())
         .steps_per_contact(400.0)
-        .particle(ParticleSpec::new(DVec2::new(-r1 - gap, 0.0), r1).with_velocity(DVec2::new(5.0, 0.0)))
-        .particle(ParticleSpec::new(DVec2::new(r2 + gap, 0.0), r2).with_velocity(DVec2::new(-5.0, 0.0)))
+        .particle(
+            ParticleSpec::new(DVec2::new(-r1 - gap, 0.0), r1).with_velocity(DVec2::new(5.0, 0.0)),
+        )
+        .particle(
+            ParticleSpec::new(DVec2::new(r2 + gap, 0.0), r2).with_velocity(DVec2::new(-5.0, 0.0)),
+        )
         .build()?;
     let p = sim.particles();
     let approach = p.vel[0].x - p.vel[1].x;
@@ -159,11 +173,17 @@ fn main() -> std::process::ExitCode {
         let e_heavy = restitution(&law, 0.2, 0.1)?;
         eprintln!("restitution: set {e}, measured {e_light:.5} and {e_heavy:.5}");
         for measured in [e_light, e_heavy] {
-            assert!((measured - e).abs() < 1e-4, "restitution {measured} instead of {e}");
+            assert!(
+                (measured - e).abs() < 1e-4,
+                "restitution {measured} instead of {e}"
+            );
         }
 
         // The broken variant: the dashpot pushes along the motion, creating energy.
-        let broken = LinearRestitution { dashpot_sign: -1.0, ..law.clone() };
+        let broken = LinearRestitution {
+            dashpot_sign: -1.0,
+            ..law.clone()
+        };
         let caught = kit(&broken, cases).expect_err("the kit must reject the wrong dashpot sign");
         let caught = caught.lines().next().unwrap_or_default().to_string();
         eprintln!("the broken variant is caught: {caught}");
@@ -171,13 +191,24 @@ fn main() -> std::process::ExitCode {
 
         // Step 1's hopper with this law.
         let hopper = hopper::Hopper {
-            width: 4.0, orifice: 1.0, slope_deg: 30.0, grains: 160, radius: 0.1, spread: 0.1, seed: 1,
+            width: 4.0,
+            orifice: 1.0,
+            slope_deg: 30.0,
+            grains: 160,
+            radius: 0.1,
+            spread: 0.1,
+            seed: 1,
         };
         let mut sim = hopper.build(law)?;
         hopper.fill(&mut sim)?;
         let out = hopper::discharge(&mut sim, 2.0)?;
-        let rate = out.steady_rate().ok_or("too few grains discharged for a rate")?;
-        eprintln!("hopper with the law: {} grains out, steady rate {rate:.3} g/s", out.times.len());
+        let rate = out
+            .steady_rate()
+            .ok_or("too few grains discharged for a rate")?;
+        eprintln!(
+            "hopper with the law: {} grains out, steady rate {rate:.3} g/s",
+            out.times.len()
+        );
         assert!(out.times.len() == hopper.grains && (10.0..100.0).contains(&rate));
         // ANCHOR_END: run
         Ok(json!({

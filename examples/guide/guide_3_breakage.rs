@@ -61,7 +61,10 @@ fn main() -> std::process::ExitCode {
         let piston_start = bed_top + GAP;
         let grains = (0..ROWS * columns).map(|k| {
             let (i, j) = (k % columns, k / columns);
-            let centre = DVec2::new(-0.5 * WIDTH + (i as f64 + 0.5) * pitch, (j as f64 + 0.5) * pitch);
+            let centre = DVec2::new(
+                -0.5 * WIDTH + (i as f64 + 0.5) * pitch,
+                (j as f64 + 0.5) * pitch,
+            );
             ParticleSpec::new(centre, RADIUS * (1.0 + rng.random_range(-0.1..0.1)))
         });
         let piston = Plane::new(DVec2::new(0.0, piston_start), -DVec2::Y)?
@@ -78,8 +81,12 @@ fn main() -> std::process::ExitCode {
             .seed(seed)
             .build()?;
         let initial_mass: f64 = sim.particles().mass.iter().sum();
-        eprintln!("{} grains, {initial_mass:.4} g, Weibull c = {:.3e}, dt = {:.2e} s",
-            sim.particles().len(), strength.c, sim.dt());
+        eprintln!(
+            "{} grains, {initial_mass:.4} g, Weibull c = {:.3e}, dt = {:.2e} s",
+            sim.particles().len(),
+            strength.c,
+            sim.dt()
+        );
         sim.run_for(TRAVEL / PISTON_SPEED)?;
         // ANCHOR_END: scene
         // ANCHOR: events
@@ -100,15 +107,24 @@ fn main() -> std::process::ExitCode {
                 assert!(f.fragments[0].radius <= 0.75 * f.parent_radius); // Eq. 18's cap
             }
         }
-        eprintln!("{} fractures, {} fragments sieved", totals.fractures, totals.removals);
+        eprintln!(
+            "{} fractures, {} fragments sieved",
+            totals.fractures, totals.removals
+        );
         assert!(totals.fractures >= 10, "the piston should crush grains");
         // ANCHOR_END: events
         // ANCHOR: distribution
-        let mut sizes = FragmentDistribution::new(Bins::log(SIEVE, 1.2 * RADIUS, 6)?, SizeMeasure::Radius);
+        let mut sizes =
+            FragmentDistribution::new(Bins::log(SIEVE, 1.2 * RADIUS, 6)?, SizeMeasure::Radius);
         sizes.sample(&sim.frame());
         let (edges, fractions) = (sizes.bins().edges(), &sizes.rows()[0]);
         for (k, f) in fractions.iter().enumerate() {
-            eprintln!("R in [{:.3}, {:.3}) cm: {:5.1} % of the mass", edges[k], edges[k + 1], 100.0 * f);
+            eprintln!(
+                "R in [{:.3}, {:.3}) cm: {:5.1} % of the mass",
+                edges[k],
+                edges[k + 1],
+                100.0 * f
+            );
         }
         // ANCHOR_END: distribution
         // ANCHOR: book

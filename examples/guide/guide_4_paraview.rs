@@ -34,7 +34,13 @@ fn main() -> std::process::ExitCode {
     cli::main_with(HELP, &[("out", "target/guide_4_paraview")], |opts| {
         let out: String = opts.get("out")?;
         let hopper = hopper::Hopper {
-            width: 4.0, orifice: 1.0, slope_deg: 30.0, grains: 160, radius: 0.1, spread: 0.1, seed: 1,
+            width: 4.0,
+            orifice: 1.0,
+            slope_deg: 30.0,
+            grains: 160,
+            radius: 0.1,
+            spread: 0.1,
+            seed: 1,
         };
         let mut sim = hopper.build(PaperLaw::default())?;
         hopper.fill(&mut sim)?;
@@ -51,8 +57,12 @@ fn main() -> std::process::ExitCode {
             sim.run_for(0.1 * INTERVAL)?;
         }
         let series = vtk.finish()?; // hopper.vtk.series: open this one in ParaView
-        // ANCHOR_END: write
-        eprintln!("{} frames written to {out}, index {}", frames.len(), series.display());
+                                    // ANCHOR_END: write
+        eprintln!(
+            "{} frames written to {out}, index {}",
+            frames.len(),
+            series.display()
+        );
         // ANCHOR: read
         // Read every file back with grist's reader: the same particles, bit for bit.
         for (k, ((path, time), frame)) in vtk.written().iter().zip(&frames).enumerate() {
@@ -63,7 +73,10 @@ fn main() -> std::process::ExitCode {
             assert_eq!(back.positions, frame.positions);
             assert_eq!(back.radii, frame.radii);
             assert_eq!(back.velocities, frame.velocities);
-            let pairs = frame.contacts.iter().filter(|c| matches!(c.b, Partner::Particle(_)));
+            let pairs = frame
+                .contacts
+                .iter()
+                .filter(|c| matches!(c.b, Partner::Particle(_)));
             assert_eq!(back.contacts.len(), pairs.count());
         }
         let index = std::fs::read_to_string(&series)?;

@@ -82,7 +82,11 @@ impl Hopper {
             .wall(Plane::new(DVec2::new(x, 0.0), -DVec2::X)?)
             .wall(side(DVec2::new(-x, h), DVec2::new(-a, 0.0), f64::INFINITY))
             .wall(side(DVec2::new(a, 0.0), DVec2::new(x, h), f64::INFINITY))
-            .wall(side(DVec2::new(-a, 0.0), DVec2::new(a, 0.0), self.gate_opens()))
+            .wall(side(
+                DVec2::new(-a, 0.0),
+                DVec2::new(a, 0.0),
+                self.gate_opens(),
+            ))
             // No grain yet: the time step is chosen for the smallest grain to come.
             .min_radius(self.radius * (1.0 - self.spread))
             .build()?;
@@ -101,7 +105,10 @@ impl Hopper {
     /// Pours the grains (`Simulation::insert`) onto a loose square lattice inside the bin,
     /// bottom row first, then lets them settle on the closed gate; returns the time when
     /// the gate opens.
-    pub fn fill<L: ContactLaw<D2>>(&self, sim: &mut Simulation<D2, L, Gear6<D2>>) -> Result<f64, Error> {
+    pub fn fill<L: ContactLaw<D2>>(
+        &self,
+        sim: &mut Simulation<D2, L, Gear6<D2>>,
+    ) -> Result<f64, Error> {
         let mut rng = rand_pcg::Pcg64::seed_from_u64(self.seed);
         let pitch = 2.4 * self.radius * (1.0 + self.spread);
         let columns = (self.width / pitch) as usize;
