@@ -2,6 +2,9 @@
 //! `--name value` options with defaults, exit code 2 on a bad option, 1 on a failed run,
 //! the run's one-line JSON summary on stdout.
 
+// Each guide example uses the parts it needs.
+#![allow(dead_code)]
+
 use std::collections::BTreeMap;
 use std::error::Error;
 use std::process::ExitCode;
@@ -27,6 +30,16 @@ impl Options {
         let raw = &self.0[name];
         raw.parse()
             .map_err(|_| OptionError(format!("option --{name}: '{raw}' is not a valid value")))
+    }
+    /// The value of `--name` as a count of at least `min`.
+    pub fn count(&self, name: &str, min: usize) -> Result<usize, OptionError> {
+        let n: usize = self.get(name)?;
+        if n < min {
+            return Err(OptionError(format!(
+                "option --{name}: expected at least {min}"
+            )));
+        }
+        Ok(n)
     }
 }
 

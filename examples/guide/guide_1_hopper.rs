@@ -41,7 +41,7 @@ fn main() -> std::process::ExitCode {
             width: 4.0,
             orifice: 1.0,
             slope_deg: 30.0,
-            grains: opts.get("grains")?,
+            grains: opts.count("grains", 50)?,
             radius: 0.1,
             spread: 0.1,
             seed: opts.get("seed")?,

@@ -161,7 +161,7 @@ fn restitution(law: &LinearRestitution, r1: f64, r2: f64) -> Result<f64, Error> 
 
 fn main() -> std::process::ExitCode {
     cli::main_with(HELP, &[("cases", "64")], |opts| {
-        let cases: u32 = opts.get("cases")?;
+        let cases = opts.count("cases", 1)? as u32;
         // ANCHOR: run
         let e = 0.9;
         let law = LinearRestitution::new(8.0e6, e, 3000.0, 0.5);
