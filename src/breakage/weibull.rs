@@ -252,10 +252,21 @@ mod tests {
             assert_eq!(powi_inline(x, n).to_bits(), x.powi(n).to_bits(), "{x}^{n}");
         }
         for n in [-3, 4, 0, 1, -1, 16, -16] {
-            for x in [0.0, -0.0, -2.5, f64::INFINITY, f64::MIN_POSITIVE, 1e300, 1e-300] {
+            for x in [
+                0.0,
+                -0.0,
+                -2.5,
+                f64::INFINITY,
+                f64::MIN_POSITIVE,
+                1e300,
+                1e-300,
+            ] {
                 let n = std::hint::black_box(n);
                 let (a, b) = (powi_inline(x, n), x.powi(n));
-                assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "{x}^{n}");
+                assert!(
+                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    "{x}^{n}"
+                );
             }
         }
     }
