@@ -199,18 +199,21 @@ pub fn collect(study: &Study, quick: bool, data: &Path, figures: &Path) -> Res<S
         .iter()
         .filter_map(|d| d.timing.as_ref().map(|t| t.wall_seconds))
         .sum();
-    Ok(format!(
-        "{{\"example\":\"paper\",\"action\":\"collect\",\"study\":\"{}\",\"quick\":{quick},\
-         \"tasks\":{},\"finished\":{},\"task_wall_seconds\":{wall:.1},\"outputs\":[{}]}}",
-        study.name(),
-        specs.len(),
-        done.len(),
-        written
-            .iter()
-            .map(|p| format!("\"{}\"", p.display().to_string().replace('\\', "/")))
-            .collect::<Vec<_>>()
-            .join(",")
-    ))
+    let outputs: Vec<String> = written
+        .iter()
+        .map(|p| p.display().to_string().replace('\\', "/"))
+        .collect();
+    Ok(serde_json::json!({
+        "example": "paper",
+        "action": "collect",
+        "study": study.name(),
+        "quick": quick,
+        "tasks": specs.len(),
+        "finished": done.len(),
+        "task_wall_seconds": (wall * 10.0).round() / 10.0,
+        "outputs": outputs,
+    })
+    .to_string())
 }
 
 fn save_png(

@@ -21,19 +21,20 @@ mod resume;
 mod study;
 mod task;
 
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command as Proc, Stdio};
 use std::time::{Duration, Instant};
 use study::{Study, TaskSpec};
 
-const USAGE: &str = "\
-Usage: cargo run --release --features serde --example paper -- [COMMAND] STUDY [OPTIONS]
-
+const ABOUT: &str = "\
 Reproduces the figures of Buchholtz, Freund & Poeschel (2000), sections 4 and 5, at the
 paper's protocol (a transient shown stationary by a test on the run's own series, then
-10 s measured per speed). Each task is one mill run; results go to DATA/<task key>/.
+10 s measured per speed). Each task is one mill run; results go to DATA/<task key>/.";
 
+const AFTER_HELP: &str = "\
 Commands:
   STUDY                run the study's unfinished tasks, then draw its figures (default)
   plan STUDY           list the tasks: index, key, status (done; running, in another
@@ -52,20 +53,48 @@ Studies:
   rule                 the two readings of the fracture rule (quick protocol)
   smoke                three tiny tasks (CI)
 
-Options:
-  --quick              quick protocol (0.3-0.6 s relaxation, 0.5 s measured; pictures
-                       labelled QUICK)
-  --data DIR           task folders (default data/paper)
-  --figures DIR        figures and tables (default docs/img/paper, with --quick
-                       target/paper/quick)
-  --jobs N             tasks side by side (default: the number of cores)
-  --checkpoint-every T simulated seconds between a task's checkpoints (default 0.5;
-                       0 = none); a killed task resumes from its checkpoint
-  --index I            the task of run-task
-  -h, --help           print this help and exit
+Progress goes to stderr; one JSON summary line to stdout. Exit code 2 on bad options.";
 
-Progress goes to stderr; one JSON summary line to stdout. Exit code 2 on bad options.
-";
+/// The command line (clap derive; `--help` from these docs).
+#[derive(Parser, Debug)]
+#[command(
+    name = "paper",
+    about = ABOUT,
+    override_usage = "cargo run --release --features serde --example paper -- [COMMAND] STUDY [OPTIONS]",
+    after_help = AFTER_HELP
+)]
+struct Cli {
+    /// [COMMAND] STUDY: an optional command (plan, run, run-task, collect) and a study
+    #[arg(value_name = "COMMAND STUDY", num_args = 1..=2, required = true)]
+    words: Vec<String>,
+    /// Quick protocol (0.3-0.6 s relaxation, 0.5 s measured; pictures labelled QUICK)
+    #[arg(long)]
+    quick: bool,
+    /// Task folders
+    #[arg(long, value_name = "DIR", default_value = "data/paper")]
+    data: PathBuf,
+    /// Figures and tables [default: docs/img/paper, with --quick target/paper/quick]
+    #[arg(long, value_name = "DIR")]
+    figures: Option<PathBuf>,
+    /// Tasks side by side [default: the number of cores]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=256))]
+    jobs: Option<u16>,
+    /// Simulated seconds between a task's checkpoints (0 = none); a killed task resumes
+    /// from its checkpoint
+    #[arg(long, value_name = "T", default_value_t = task::Checkpointing::default().every,
+          value_parser = non_negative_seconds)]
+    checkpoint_every: f64,
+    /// The task of run-task (a Slurm array index)
+    #[arg(long, value_name = "I")]
+    index: Option<usize>,
+}
+
+fn non_negative_seconds(v: &str) -> Result<f64, String> {
+    v.parse::<f64>()
+        .ok()
+        .filter(|t| t.is_finite() && *t >= 0.0)
+        .ok_or_else(|| "expected simulated seconds >= 0".to_string())
+}
 
 #[derive(Clone, Debug, PartialEq)]
 enum Action {
@@ -87,101 +116,51 @@ struct Opts {
     checkpoint_every: f64,
 }
 
-fn bad(msg: impl std::fmt::Display) -> ! {
-    eprintln!("error: {msg}\n\n{USAGE}");
-    std::process::exit(2);
+/// A usage error: clap's message and exit code 2.
+fn bad(kind: ErrorKind, msg: impl std::fmt::Display) -> ! {
+    Cli::command().error(kind, msg).exit()
 }
 
-fn parse(args: &[String]) -> Opts {
-    let mut action = None;
-    let mut study = None;
-    let mut quick = false;
-    let mut data = PathBuf::from("data/paper");
-    let mut figures = None;
-    let mut jobs = std::thread::available_parallelism().map_or(1, usize::from);
-    let mut index = None;
-    let mut checkpoint_every = task::Checkpointing::default().every;
-    let mut k = 0;
-    while k < args.len() {
-        let a = args[k].as_str();
-        let (name, inline) = match a.split_once('=') {
-            Some((n, v)) if n.starts_with("--") => (n, Some(v.to_string())),
-            _ => (a, None),
-        };
-        let value = |k: &mut usize| -> String {
-            if let Some(v) = inline.clone() {
-                return v;
-            }
-            *k += 1;
-            match args.get(*k) {
-                Some(v) if !v.starts_with("--") => v.clone(),
-                _ => bad(format!("option `{name}` needs a value")),
-            }
-        };
-        match name {
-            "-h" | "--help" => {
-                print!("{USAGE}");
-                std::process::exit(0);
-            }
-            "--quick" => quick = true,
-            "--data" => data = PathBuf::from(value(&mut k)),
-            "--figures" => figures = Some(PathBuf::from(value(&mut k))),
-            "--jobs" => {
-                let v = value(&mut k);
-                jobs = v
-                    .parse()
-                    .ok()
-                    .filter(|n| (1..=256).contains(n))
-                    .unwrap_or_else(|| bad(format!("invalid `--jobs {v}`: expected 1 to 256")));
-            }
-            "--checkpoint-every" => {
-                let v = value(&mut k);
-                checkpoint_every = v
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|t| t.is_finite() && *t >= 0.0)
-                    .unwrap_or_else(|| {
-                        bad(format!(
-                            "invalid `--checkpoint-every {v}`: expected simulated seconds >= 0"
-                        ))
-                    });
-            }
-            "--index" => {
-                let v = value(&mut k);
-                index = Some(v.parse::<usize>().unwrap_or_else(|_| {
-                    bad(format!("invalid `--index {v}`: expected an integer >= 0"))
-                }));
-            }
-            s if s.starts_with('-') => bad(format!("unknown option `{a}`")),
-            "plan" | "run" | "run-task" | "collect" if action.is_none() && study.is_none() => {
-                action = Some(name.to_string());
-            }
-            s => match (study, Study::parse(s)) {
-                (None, Some(st)) => study = Some(st),
-                _ => bad(format!("unknown study or command `{s}`")),
-            },
-        }
-        k += 1;
-    }
-    let study = study.unwrap_or_else(|| bad("no study given (e.g. fig6, section5, all)"));
-    let action = match action.as_deref() {
+fn parse() -> Opts {
+    let cli = Cli::parse();
+    let (command, study) = match cli.words.as_slice() {
+        [study] => (None, study),
+        [command, study] => (Some(command.as_str()), study),
+        _ => bad(ErrorKind::WrongNumberOfValues, "give [COMMAND] STUDY"),
+    };
+    let study = Study::parse(study).unwrap_or_else(|| {
+        bad(
+            ErrorKind::InvalidValue,
+            format!("unknown study or command `{study}` (see --help)"),
+        )
+    });
+    let action = match command {
         None => Action::Full,
         Some("plan") => Action::Plan,
         Some("run") => Action::Run,
         Some("collect") => Action::Collect,
-        Some(_) => Action::RunTask(index.unwrap_or_else(|| bad("run-task needs --index I"))),
+        Some("run-task") => Action::RunTask(cli.index.unwrap_or_else(|| {
+            bad(ErrorKind::MissingRequiredArgument, "run-task needs --index I")
+        })),
+        Some(c) => bad(
+            ErrorKind::InvalidValue,
+            format!("unknown command `{c}` (plan, run, run-task, collect)"),
+        ),
     };
-    if let (Action::RunTask(i), n) = (&action, study.tasks(quick).len()) {
+    if let (Action::RunTask(i), n) = (&action, study.tasks(cli.quick).len()) {
         if *i >= n {
-            bad(format!(
-                "--index {i} is out of range: {} has {n} tasks (0 to {})",
-                study.name(),
-                n - 1
-            ));
+            bad(
+                ErrorKind::ValueValidation,
+                format!(
+                    "--index {i} is out of range: {} has {n} tasks (0 to {})",
+                    study.name(),
+                    n - 1
+                ),
+            );
         }
     }
-    let figures = figures.unwrap_or_else(|| {
-        PathBuf::from(if quick {
+    let figures = cli.figures.unwrap_or_else(|| {
+        PathBuf::from(if cli.quick {
             "target/paper/quick"
         } else {
             "docs/img/paper"
@@ -190,26 +169,30 @@ fn parse(args: &[String]) -> Opts {
     Opts {
         action,
         study,
-        quick,
-        data,
+        quick: cli.quick,
+        data: cli.data,
         figures,
-        jobs,
-        checkpoint_every,
+        jobs: cli.jobs.map_or_else(
+            || std::thread::available_parallelism().map_or(1, usize::from),
+            usize::from,
+        ),
+        checkpoint_every: cli.checkpoint_every,
     }
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let opts = parse(&args);
+    let opts = parse();
     let tasks = opts.study.tasks(opts.quick);
     let result = match &opts.action {
         Action::Plan => {
             plan(&opts, &tasks);
-            Ok(format!(
-                "{{\"example\":\"paper\",\"action\":\"plan\",\"study\":\"{}\",\"tasks\":{}}}",
-                opts.study.name(),
-                tasks.len()
-            ))
+            Ok(serde_json::json!({
+                "example": "paper",
+                "action": "plan",
+                "study": opts.study.name(),
+                "tasks": tasks.len(),
+            })
+            .to_string())
         }
         Action::RunTask(i) => run_one(&opts, &tasks[*i]),
         Action::Run => run_all(&opts, &tasks),
@@ -340,10 +323,13 @@ fn run_one(opts: &Opts, t: &TaskSpec) -> task::Res<String> {
         })?;
         let _ = std::fs::remove_file(&progress_file);
     }
-    Ok(format!(
-        "{{\"example\":\"paper\",\"action\":\"run-task\",\"task\":\"{}\",\"reused\":{done}}}",
-        t.key()
-    ))
+    Ok(serde_json::json!({
+        "example": "paper",
+        "action": "run-task",
+        "task": t.key(),
+        "reused": done,
+    })
+    .to_string())
 }
 
 /// Runs the unfinished tasks, `--jobs` at a time, each in a child process of this example
@@ -459,12 +445,15 @@ fn run_all(opts: &Opts, tasks: &[TaskSpec]) -> task::Res<String> {
     if !failed.is_empty() {
         return Err(format!("{} task(s) failed: {}", failed.len(), failed.join(", ")).into());
     }
-    Ok(format!(
-        "{{\"example\":\"paper\",\"action\":\"run\",\"study\":\"{}\",\"tasks\":{},\"reused\":{reused},\"wall_seconds\":{:.1}}}",
-        opts.study.name(),
-        tasks.len(),
-        start.elapsed().as_secs_f64()
-    ))
+    Ok(serde_json::json!({
+        "example": "paper",
+        "action": "run",
+        "study": opts.study.name(),
+        "tasks": tasks.len(),
+        "reused": reused,
+        "wall_seconds": (start.elapsed().as_secs_f64() * 10.0).round() / 10.0,
+    })
+    .to_string())
 }
 
 use std::fmt::Write as _;
