@@ -42,6 +42,7 @@ pub mod integrate;
 pub mod io;
 pub mod neighbor;
 pub mod particles;
+pub mod scene;
 pub mod sim;
 #[cfg(feature = "testing")]
 pub mod testing;

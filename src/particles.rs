@@ -15,6 +15,20 @@ use crate::dim::{Dim, VectorOps};
 /// is allocated, instead of a capacity overflow or an out-of-memory abort.
 pub const MAX_PARTICLES: usize = 100_000_000;
 
+/// `Ok` when a particle of `radius` and `mass` has a finite, positive mass and moment of
+/// inertia with finite inverses; else what was expected of the radius (a radius of 1e-300
+/// has mass 0, one of 1e200 an infinite mass: both used to surface as a misnamed `dt` or
+/// `gamma_n` error).
+pub(crate) fn check_mass<D: Dim>(radius: f64, mass: f64) -> Result<(), &'static str> {
+    let inertia = D::INERTIA_FACTOR * mass * radius * radius;
+    let ok = |x: f64| x.is_finite() && x > 0.0 && (1.0 / x).is_finite();
+    if ok(mass) && ok(inertia) {
+        Ok(())
+    } else {
+        Err("a radius whose mass and moment of inertia (density x volume) are finite and > 0")
+    }
+}
+
 /// [`ConfigError::TooMany`](crate::ConfigError::TooMany) when `count` exceeds
 /// [`MAX_PARTICLES`].
 pub(crate) fn check_count(what: &'static str, count: usize) -> Result<(), crate::ConfigError> {

@@ -144,7 +144,7 @@ fn no_free_place_is_a_clear_error_after_the_retry_budget() {
         let id = queue
             .pop()
             .expect("the grain's mass exceeds a raw particle's");
-        let ev = WeibullBreakage::fracture(&mut sim, id, DVec2::Y, 0.0).unwrap();
+        let ev = sim.fracture(id, DVec2::Y, 0.0).unwrap();
         queue.extend(ev.fragments.iter().filter_map(|f| f.id));
     }
     assert!(sim.breakage().booked_mass() >= sim.mass_of(0.03, 0).unwrap());
@@ -288,16 +288,11 @@ fn bad_parameters_give_named_errors() {
         .build()
         .unwrap();
     assert_eq!(
-        name_of(WeibullBreakage::fracture(
-            &mut sim,
-            ParticleId(0),
-            DVec2::Y,
-            0.0
-        )),
+        name_of(sim.fracture(ParticleId(0), DVec2::Y, 0.0)),
         "fracture particle"
     );
     assert_eq!(
-        WeibullBreakage::fracture(&mut sim, ParticleId(9), DVec2::Y, 0.0).unwrap_err(),
+        sim.fracture(ParticleId(9), DVec2::Y, 0.0).unwrap_err(),
         ConfigError::UnknownParticle(ParticleId(9))
     );
 }

@@ -29,7 +29,7 @@ fn split_conserves_mass_and_momentum_exactly_and_stays_inside() {
         let m = sim.particles().mass[0];
         let p0 = sim.particles().momentum();
         let n = DVec2::new(1.0, 2.0).normalize();
-        let ev = WeibullBreakage::fracture(&mut sim, ParticleId(0), n, 123.0).unwrap();
+        let ev = sim.fracture(ParticleId(0), n, 123.0).unwrap();
         assert_eq!(ev.balance.mass, 0.0, "seed {seed}");
         let [a, b] = ev.fragments;
         // Exact: the two masses sum to the parent's mass in floating point.
@@ -81,7 +81,7 @@ fn sieve_books_small_fragments_and_sets_the_time_step() {
     let mut id = ParticleId(0);
     // Break the largest fragment repeatedly: small ones fall under the sieve.
     for _ in 0..40 {
-        let ev = WeibullBreakage::fracture(&mut sim, id, DVec2::Y, 0.0).unwrap();
+        let ev = sim.fracture(id, DVec2::Y, 0.0).unwrap();
         for f in ev.fragments {
             if f.id.is_none() {
                 assert!(f.radius < 0.02);
@@ -114,7 +114,7 @@ fn fresh_fragments_are_twins_and_rebreak_inherits_the_relation() {
     let (mut sim, a, b) = (0..100)
         .find_map(|seed| {
             let mut sim = sim_with(vec![ParticleSpec::new(DVec2::ZERO, 0.1)], seed);
-            let ev = WeibullBreakage::fracture(&mut sim, ParticleId(0), DVec2::Y, 0.0).unwrap();
+            let ev = sim.fracture(ParticleId(0), DVec2::Y, 0.0).unwrap();
             let (a, b) = (ev.fragments[0].id?, ev.fragments[1].id?);
             (ev.fragments[0].radius > 0.05).then_some((sim, a, b))
         })
@@ -130,7 +130,7 @@ fn fresh_fragments_are_twins_and_rebreak_inherits_the_relation() {
     };
     assert_eq!(twin_pairs(&sim), vec![(a.min(b), a.max(b))]);
     // Break `a` before the twins separated: its fragments are twins of each other and of `b`.
-    let ev2 = WeibullBreakage::fracture(&mut sim, a, DVec2::X, 0.0).unwrap();
+    let ev2 = sim.fracture(a, DVec2::X, 0.0).unwrap();
     sim.step().unwrap();
     let kids: Vec<ParticleId> = ev2.fragments.iter().filter_map(|f| f.id).collect();
     let twins = twin_pairs(&sim);
@@ -204,7 +204,7 @@ fn split_in_3d_conserves_volume_mass_and_momentum() {
             .unwrap();
         let m = sim.particles().mass[0];
         let n = DVec3::new(0.3, -1.0, 2.0).normalize();
-        let ev = WeibullBreakage::fracture(&mut sim, ParticleId(0), n, 0.0).unwrap();
+        let ev = sim.fracture(ParticleId(0), n, 0.0).unwrap();
         let [a, b] = ev.fragments;
         assert_eq!(a.mass + b.mass, m);
         assert!((a.radius.powi(3) + b.radius.powi(3) - 1e-3).abs() < 1e-17);
@@ -234,7 +234,7 @@ fn released_elastic_energy_matches_the_plate_contacts() {
             .seed(seed)
             .build()
             .unwrap();
-        let ev = WeibullBreakage::fracture(&mut sim, ParticleId(0), DVec2::Y, 0.0).unwrap();
+        let ev = sim.fracture(ParticleId(0), DVec2::Y, 0.0).unwrap();
         let before = 2.0 * 0.5 * y * xi * xi;
         let after: f64 = ev
             .fragments

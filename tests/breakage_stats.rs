@@ -155,8 +155,9 @@ fn fragment_ratios_in_the_simulation_follow_eq18() {
         .unwrap();
     let mut xs = Vec::new();
     for k in 0..3000u32 {
-        let ev =
-            WeibullBreakage::fracture(&mut sim, grist::ParticleId(k), glam::DVec2::Y, 0.0).unwrap();
+        let ev = sim
+            .fracture(grist::ParticleId(k), glam::DVec2::Y, 0.0)
+            .unwrap();
         xs.push(ev.fragments[0].radius / ev.parent_radius);
     }
     let n = xs.len() as f64;

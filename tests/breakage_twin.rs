@@ -43,7 +43,7 @@ fn split_from_seed(epsilon: f64, min_ratio: f64, first: u64) -> (Sim, ParticleId
     (first..first + 200)
         .find_map(|seed| {
             let mut sim = single(seed, epsilon);
-            let ev = WeibullBreakage::fracture(&mut sim, ParticleId(0), DVec2::Y, 0.0).unwrap();
+            let ev = sim.fracture(ParticleId(0), DVec2::Y, 0.0).unwrap();
             let (a, b) = (ev.fragments[0].id?, ev.fragments[1].id?);
             (ev.fragments[0].radius >= min_ratio * 0.1).then_some((sim, a, b))
         })
@@ -139,7 +139,7 @@ fn rebreak_case(eps: f64, first: u64) -> bool {
         let p = sim.particles();
         (p.pos[p.index(big).unwrap()] - p.pos[p.index(other).unwrap()]).normalize()
     };
-    let ev = WeibullBreakage::fracture(&mut sim, big, axis, 0.0).unwrap();
+    let ev = sim.fracture(big, axis, 0.0).unwrap();
     assert_eq!(ev.unseparated_twins, 1);
     let kids: Vec<ParticleId> = ev.fragments.iter().filter_map(|f| f.id).collect();
     if kids.len() < 2 {

@@ -15,7 +15,7 @@ fn twin_fragments_report_their_transient_force_in_frames() {
         .seed(3)
         .build()
         .unwrap();
-    WeibullBreakage::fracture(&mut sim, grist::ParticleId(0), DVec2::Y, 0.0).unwrap();
+    sim.fracture(grist::ParticleId(0), DVec2::Y, 0.0).unwrap();
     sim.step().unwrap();
     let frame = sim.frame();
     let p = sim.particles();

@@ -5,9 +5,9 @@
 //!
 //! The hooks: [`Breakage::modify_force`] runs per touching pair (and per wall contact) inside
 //! the force loop (the twin-fragment transient of Eq. 19-20 lives there);
-//! [`Breakage::after_step`] runs once per step after the integrator's correction, with the
-//! whole simulation, and may split, remove and insert particles through the simulation's
-//! edit methods; [`Breakage::min_radius`] tells the builder the smallest radius the model
+//! [`Breakage::after_step`] runs once per step after the integrator's correction, with a
+//! narrow view of the scene ([`SceneEdit`]: everything but the model), and may split,
+//! remove and insert particles through the view's edit methods; [`Breakage::min_radius`] tells the builder the smallest radius the model
 //! will create, so the time step is chosen for it.
 //!
 //! Implementors:
@@ -28,6 +28,7 @@ pub mod events;
 pub mod fragment;
 pub mod milling;
 mod model;
+mod split;
 pub mod stats;
 pub mod twin;
 pub mod weibull;
@@ -45,8 +46,7 @@ pub use weibull::Weibull;
 use crate::contact::{ContactForce, ContactGeometry, ContactLaw};
 use crate::dim::Dim;
 use crate::error::StepError;
-use crate::integrate::Integrator;
-use crate::sim::Simulation;
+use crate::scene::SceneEdit;
 
 /// A breakage model. See the [module docs](self).
 pub trait Breakage<D: Dim>: Sized + Send + Sync + std::fmt::Debug {
@@ -100,13 +100,84 @@ pub trait Breakage<D: Dim>: Sized + Send + Sync + std::fmt::Debug {
         Ok(())
     }
 
-    /// Runs after every step; may edit the scene.
+    /// Runs once per step, after the integrator's correction and before the step's
+    /// finiteness check; may edit the scene.
+    ///
+    /// **When**: stage 6 of [`Simulation::step`](crate::Simulation::step), at the end of
+    /// the step: particles are at `t + dt`, the forces of this step are in the store, the
+    /// pair list and the wall contacts carry this step's normal forces
+    /// ([`PairEntry::normal_force`](crate::neighbor::PairEntry::normal_force),
+    /// [`WallContact::normal_force`](crate::scene::WallContact::normal_force)) and the
+    /// states [`Self::modify_force`] left.
+    ///
+    /// **What the view gives** ([`SceneEdit`]): read access to the particles, the pair list
+    /// (with [`SceneEdit::pair_ids`]), the wall contacts, the walls, the law (for
+    /// [`ContactLaw::stored_energy`]), time, step, `dt` and [`SceneEdit::mass_of`]; the
+    /// random generator; [`SceneEdit::parts_mut`] to change per-contact states while
+    /// walking the contacts and drawing numbers.
+    ///
+    /// **What a model may do**: change per-contact states; insert
+    /// ([`SceneEdit::insert`], [`SceneEdit::insert_with_mass`]) and remove
+    /// ([`SceneEdit::remove`]) particles; seed the state of a pair that will form
+    /// ([`SceneEdit::seed_pair_state`]). Edits keep the integrator's per-particle state
+    /// aligned and make the next step rebuild the pair list; after an edit, dense indices
+    /// (of the store, the pair list and the wall contacts) are stale, ids are not. A step
+    /// with an edit checks every particle for finite state afterwards. Randomness must
+    /// come from the view's generator, so that a seed fixes the run and a checkpoint
+    /// resumes it bit-identically (state the model keeps itself belongs in its checkpoint).
     ///
     /// # Errors
-    /// A [`StepError`] stops the run.
+    /// A [`StepError`] stops the run (a failed edit: [`SceneEdit::edit_error`]).
+    ///
+    /// # Examples
+    /// A model that removes every particle that leaves a box (an outflow) and counts them:
+    /// ```
+    /// use grist::prelude::*;
+    /// use grist::scene::SceneEdit;
+    /// use glam::DVec2;
+    ///
+    /// #[derive(Debug)]
+    /// struct Outflow {
+    ///     floor: f64,
+    ///     removed: Vec<ParticleId>,
+    /// }
+    ///
+    /// impl Breakage<D2> for Outflow {
+    ///     type PairState = ();
+    ///     fn may_insert(&self) -> bool {
+    ///         false
+    ///     }
+    ///     fn after_step<L: ContactLaw<D2>>(
+    ///         &mut self,
+    ///         scene: &mut SceneEdit<'_, D2, L, ()>,
+    ///     ) -> Result<(), StepError> {
+    ///         let p = scene.particles();
+    ///         let out: Vec<ParticleId> =
+    ///             (0..p.len()).filter(|&i| p.pos[i].y < self.floor).map(|i| p.id[i]).collect();
+    ///         for id in out {
+    ///             scene.remove(id).map_err(|e| scene.edit_error(e))?;
+    ///             self.removed.push(id);
+    ///         }
+    ///         Ok(())
+    ///     }
+    /// }
+    ///
+    /// let mut sim = Simulation::<D2, _, _>::builder(PaperLaw::default(), VelocityVerlet::new())
+    ///     .gravity(DVec2::new(0.0, -981.0))
+    ///     .particle(ParticleSpec::new(DVec2::new(0.0, 0.5), 0.1))
+    ///     .particle(ParticleSpec::new(DVec2::new(1.0, 2.0), 0.1))
+    ///     .breakage(Outflow { floor: 0.0, removed: Vec::new() })
+    ///     .build()?;
+    /// // Free fall from 0.5 takes sqrt(2 * 0.5 / 981) = 0.032 s, from 2.0 0.064 s.
+    /// sim.run_for(0.04)?;
+    /// assert_eq!(sim.breakage().removed, [ParticleId(0)]);
+    /// assert_eq!(sim.particles().len(), 1);
+    /// # Ok::<(), grist::Error>(())
+    /// ```
     #[inline]
-    fn after_step<L: ContactLaw<D>, I: Integrator<D>>(
-        _sim: &mut Simulation<D, L, I, Self>,
+    fn after_step<L: ContactLaw<D>>(
+        &mut self,
+        _scene: &mut SceneEdit<'_, D, L, Self::PairState>,
     ) -> Result<(), StepError> {
         Ok(())
     }

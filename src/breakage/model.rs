@@ -2,20 +2,19 @@
 //! fragmenter, the twin transient, a sieve and an optional feed.
 
 use super::decision::{DecisionRule, ParticlePeaks};
-use super::events::{
-    Balance, BreakageEvent, EventLog, Fracture, Fragment, Insertion, Removal, RemovalReason,
-};
-use super::fragment::{mass_fraction, second_radius, Fragmenter, RosinRammler};
+use super::events::{BreakageEvent, EventLog, Fracture, Insertion, Removal, RemovalReason};
+use super::fragment::{Fragmenter, RosinRammler};
 use super::milling::{is_free, FeedRecipe};
+use super::split::{self, Parent};
 use super::twin::{BreakPairState, TwinTransient};
 use super::weibull::Weibull;
 use super::Breakage;
-use crate::contact::{pair_geometry, wall_geometry, ContactForce, ContactGeometry, ContactLaw};
+use crate::boundary::WallShape;
+use crate::contact::{ContactForce, ContactGeometry, ContactLaw};
 use crate::dim::{Dim, VectorOps};
 use crate::error::{positive, ConfigError, StepError};
-use crate::integrate::Integrator;
-use crate::particles::{ParticleId, ParticleSpec};
-use crate::sim::Simulation;
+use crate::particles::{ParticleId, ParticleSpec, Particles};
+use crate::scene::{SceneEdit, SceneParts, WallContact};
 use rand::Rng;
 
 /// Default sieve radius in CGS (cm): fragments below 0.02 cm (a fifth of the paper's
@@ -85,7 +84,7 @@ struct Candidate<D: Dim> {
 ///     .build()?;
 /// // The sieve radius (0.02 cm) sets the time step, not the 0.1 cm grain.
 /// assert!(sim.dt() < 1e-6);
-/// let ev = WeibullBreakage::fracture(&mut sim, grist::ParticleId(0), DVec2::Y, 0.0)?;
+/// let ev = sim.fracture(grist::ParticleId(0), DVec2::Y, 0.0)?;
 /// assert_eq!(ev.balance.mass, 0.0);
 /// assert_eq!(sim.breakage().log().totals().fractures, 1);
 /// # Ok::<(), grist::Error>(())
@@ -316,214 +315,73 @@ impl<D: Dim, F: Fragmenter> WeibullBreakage<D, F> {
 
     /// Breaks particle `id` now, as if a contact with unit loading direction
     /// `loading_normal` (from the partner to the particle) had reached `peak_force`;
-    /// returns the logged fracture. Used by the step's decision, and available for scripted
-    /// breaks. Works on unbreakable particles too (the caller decides).
+    /// returns the logged fracture. Used by the step's decision; for a scripted break
+    /// between steps call [`Simulation::fracture`](crate::Simulation::fracture). Works on
+    /// unbreakable particles too (the caller decides).
+    ///
+    /// The steps of section 3.1 (see the type's docs): draw the size ratio (Eq. 18) and the
+    /// axis across the loading direction, in this order from the scene's generator; read
+    /// the parent's contacts; measure the stored elastic energy before and after; form the
+    /// balance; replace the parent by the fragments above the sieve and seed their twin
+    /// states (Eq. 19-20); log the event and book the sieved mass.
     ///
     /// # Errors
     /// [`ConfigError::UnknownParticle`] for an id that is not live,
     /// [`ConfigError::InvalidParameter`] for a driven particle.
-    pub fn fracture<L: ContactLaw<D>, I: Integrator<D>>(
-        sim: &mut Simulation<D, L, I, Self>,
+    pub fn fracture<L: ContactLaw<D>>(
+        &mut self,
+        scene: &mut SceneEdit<'_, D, L, BreakPairState>,
         id: ParticleId,
         loading_normal: D::Vector,
         peak_force: f64,
     ) -> Result<Fracture<D>, ConfigError> {
-        let idx = sim
-            .particles
-            .index(id)
-            .ok_or(ConfigError::UnknownParticle(id))?;
-        if sim.particles.flags[idx].is_driven() {
-            return Err(ConfigError::InvalidParameter {
-                name: "fracture particle",
-                value: f64::from(id.0),
-                expected: "a free (not driven) particle",
-            });
-        }
-        let p = &sim.particles;
-        let (x, v, w) = (p.pos[idx], p.vel[idx], p.spin[idx]);
-        let (r, m, material) = (p.radius[idx], p.mass[idx], p.material[idx]);
+        let parent = Parent::read(scene.particles(), id)?;
         let normal = unit_or_fallback::<D>(loading_normal);
-
-        // Sizes and masses.
-        let ratio = sim.breakage.fragmenter.sample_ratio(&mut sim.rng);
-        let r1 = ratio * r;
-        let r2 = second_radius::<D>(r, r1);
-        let (m1, m2) = if r1 >= r2 {
-            let m1 = m * mass_fraction::<D>(ratio);
-            (m1, m - m1)
-        } else {
-            let m2 = m * mass_fraction::<D>(r2 / r);
-            (m - m2, m2)
-        };
-        let t = across::<D, _>(normal, &mut sim.rng);
-        let x1 = x + t * (r - r1);
-        let x2 = x - t * (r - r2);
-
-        // Contacts of the parent before the edit: partners, their law history, twin flags.
-        let mut partners: Vec<(usize, L::History, bool)> = Vec::new();
-        let mut twins: Vec<ParticleId> = Vec::new();
-        for e in sim.neighbor.pairs() {
-            let Some((a, b)) = sim.neighbor.ids_of(e) else {
-                continue;
-            };
-            let other = if a == id {
-                b
-            } else if b == id {
-                a
-            } else {
-                continue;
-            };
-            if e.state.twin {
-                twins.push(other);
-            }
-            if let Some(j) = sim.particles.index(other) {
-                partners.push((j, e.history, e.state.twin));
-            }
-        }
-        // Twin relations seeded since the last rebuild (fractures earlier in this step or
-        // scripted ones) are not in the pair list yet.
-        for &(a, b) in &sim.breakage.seeded {
-            if a == id {
-                twins.push(b);
-            } else if b == id {
-                twins.push(a);
-            }
-        }
-        twins.sort_unstable();
-        twins.dedup();
-        let p = &sim.particles;
-        let law = &sim.law;
-        let dt = sim.dt;
-        let geom = |xa: D::Vector, ra: f64, ma: f64, j: usize| -> Option<ContactGeometry<D>> {
-            pair_geometry::<D>(
-                (xa, p.pos[j]),
-                (v, p.vel[j]),
-                (w, p.spin[j]),
-                (ra, p.radius[j]),
-                (1.0 / ma, p.inv_mass[j]),
-                dt,
-            )
-        };
-        let mut e_before = 0.0;
-        let mut e_after = 0.0;
-        for j in 0..p.len() {
-            if j == idx {
-                continue;
-            }
-            let Some(g) = geom(x, r, m, j) else {
-                continue;
-            };
-            let known = partners.iter().find(|q| q.0 == j);
-            if known.is_some_and(|q| q.2) {
-                continue; // twin overlap: not elastic energy of the model
-            }
-            let h = known.map_or_else(L::History::default, |q| q.1);
-            e_before += law.stored_energy(&g, &h);
-            for (xk, rk, mk) in [(x1, r1, m1), (x2, r2, m2)] {
-                if let Some(gk) = geom(xk, rk, mk, j) {
-                    e_after += law.stored_energy(&gk, &L::History::default());
-                }
-            }
-        }
-        for (wi, wall) in sim.walls.iter().enumerate() {
-            let h = sim
-                .wall_contacts
-                .iter()
-                .find(|c| c.id == id && c.wall as usize == wi)
-                .map_or_else(L::History::default, |c| c.history);
-            let wg = |xa: D::Vector, ra: f64, ma: f64| {
-                wall.touch(sim.time, xa, ra).map(|touch| {
-                    wall_geometry::<D>(
-                        touch.normal,
-                        touch.overlap,
-                        (v, w),
-                        touch.surface_velocity,
-                        ra,
-                        ma,
-                        dt,
-                    )
-                })
-            };
-            if let Some(g) = wg(x, r, m) {
-                e_before += law.stored_energy(&g, &h);
-            }
-            for (xk, rk, mk) in [(x1, r1, m1), (x2, r2, m2)] {
-                if let Some(gk) = wg(xk, rk, mk) {
-                    e_after += law.stored_energy(&gk, &L::History::default());
-                }
-            }
-        }
-
-        // Balance.
-        let inertia = |mass: f64, radius: f64| D::INERTIA_FACTOR * mass * radius * radius;
-        let ke = |mass: f64, radius: f64| {
-            0.5 * mass * v.length_squared() + 0.5 * inertia(mass, radius) * w.length_squared()
-        };
-        let balance = Balance {
-            mass: (m1 + m2) - m,
-            momentum: (v * m1 + v * m2) - v * m,
-            kinetic_energy: (ke(m1, r1) + ke(m2, r2)) - ke(m, r),
-            released_elastic_energy: e_before - e_after,
-        };
-
-        // Edit the scene.
-        let time = sim.time;
-        sim.remove(id)?;
-        let sieve = sim.breakage.sieve_radius;
-        let mut fragments = [(x1, r1, m1), (x2, r2, m2)].map(|(xk, rk, mk)| Fragment {
-            id: None,
-            radius: rk,
-            mass: mk,
-            position: xk,
-        });
-        for f in &mut fragments {
-            if f.radius >= sieve {
-                let spec = ParticleSpec::new(f.position, f.radius)
-                    .with_velocity(v)
-                    .with_spin(w)
-                    .with_material(material);
-                f.id = Some(sim.insert_with_mass(spec, f.mass)?);
-            }
-        }
-        let live: Vec<ParticleId> = fragments.iter().filter_map(|f| f.id).collect();
-        let mut seeds: Vec<(ParticleId, ParticleId)> = Vec::new();
-        if let [a, b] = live[..] {
-            seeds.push((a, b));
-        }
-        for q in &twins {
-            if sim.particles.index(*q).is_some() {
-                for f in &live {
-                    seeds.push((*f, *q));
-                }
-            }
-        }
-        for &(a, b) in &seeds {
-            sim.seed_pair_state(a, b, BreakPairState::fresh_twin());
-        }
-        sim.breakage.seeded.extend(seeds);
+        let ratio = self.fragmenter.sample_ratio(scene.rng());
+        let sizes = split::sizes::<D>(parent.r, parent.m, ratio);
+        let t = across::<D, _>(normal, scene.rng());
+        let pieces = split::place(&parent, t, sizes);
+        let contacts = split::parent_contacts(scene, id, &self.seeded);
+        let mut stored = split::Stored::default();
+        split::add_pair_energies(scene, &parent, &pieces, &contacts.partners, &mut stored);
+        split::add_wall_energies(scene, &parent, &pieces, &mut stored);
+        let balance = split::balance(&parent, &pieces, stored);
+        let time = scene.time();
+        let fragments = split::replace(scene, &parent, pieces, self.sieve_radius)?;
+        let seeds = split::seed_twins(scene, &fragments, &contacts.twins);
+        self.seeded.extend(seeds);
         let event = Fracture {
             time,
-            position: x,
+            position: parent.x,
             parent: id,
-            parent_radius: r,
-            parent_mass: m,
+            parent_radius: parent.r,
+            parent_mass: parent.m,
             peak_force,
             loading_normal: normal,
             fragments,
-            unseparated_twins: twins
+            unseparated_twins: contacts
+                .twins
                 .iter()
-                .filter(|q| sim.particles.index(**q).is_some())
+                .filter(|q| scene.particles().index(**q).is_some())
                 .count() as u32,
             balance,
         };
-        let model = &mut sim.breakage;
-        model.log.add_parent_momentum((v * m).length());
-        model.log.push(BreakageEvent::Fracture(event));
-        for f in &fragments {
+        self.book_fracture(&event, parent.v);
+        Ok(event)
+    }
+
+    /// Logs a fracture (and the parent's momentum `|m v|`), and books every fragment the
+    /// sieve kept out as dust: a [`Removal`] event and its mass added to
+    /// [`Self::booked_mass`] (section 3.2).
+    fn book_fracture(&mut self, event: &Fracture<D>, v: D::Vector) {
+        self.log
+            .add_parent_momentum((v * event.parent_mass).length());
+        self.log.push(BreakageEvent::Fracture(*event));
+        for f in &event.fragments {
             if f.id.is_none() {
-                model.booked_mass += f.mass;
-                model.log.push(BreakageEvent::Removal(Removal {
-                    time,
+                self.booked_mass += f.mass;
+                self.log.push(BreakageEvent::Removal(Removal {
+                    time: event.time,
                     id: None,
                     radius: f.radius,
                     mass: f.mass,
@@ -533,70 +391,35 @@ impl<D: Dim, F: Fragmenter> WeibullBreakage<D, F> {
                 }));
             }
         }
-        Ok(event)
     }
 
     /// Draws the fracture decisions of this step (see the type's docs and
     /// [`DecisionRule`]) into `candidates`: one break per particle, at the largest force;
     /// deterministic order by id.
-    fn decide<L: ContactLaw<D>, I: Integrator<D>>(sim: &mut Simulation<D, L, I, Self>) {
-        sim.breakage.candidates.clear();
-        match sim.breakage.rule {
-            DecisionRule::PerContact => Self::decide_per_contact(sim),
-            DecisionRule::PerParticleMax => Self::decide_per_particle(sim),
+    fn decide<L: ContactLaw<D>>(&mut self, scene: &mut SceneEdit<'_, D, L, BreakPairState>) {
+        self.candidates.clear();
+        match self.rule {
+            DecisionRule::PerContact => self.decide_per_contact(scene.parts_mut()),
+            DecisionRule::PerParticleMax => self.decide_per_particle(scene.parts_mut()),
         }
-        let model = &mut sim.breakage;
-        model.candidates.sort_by(|a, b| {
+        self.candidates.sort_by(|a, b| {
             a.id.cmp(&b.id).then(
                 b.force
                     .partial_cmp(&a.force)
                     .unwrap_or(std::cmp::Ordering::Equal),
             )
         });
-        model.candidates.dedup_by_key(|c| c.id);
+        self.candidates.dedup_by_key(|c| c.id);
     }
 
-    /// Reading (a): each grain's largest normal force `F_i` against its episode peak.
-    fn decide_per_particle<L: ContactLaw<D>, I: Integrator<D>>(
-        sim: &mut Simulation<D, L, I, Self>,
-    ) {
-        let model = &mut sim.breakage;
-        let p = &sim.particles;
-        let load = &mut model.load;
-        load.clear();
-        load.resize(p.len(), (0.0, D::fallback_normal()));
-        let mut raise = |a: usize, f: f64, n: D::Vector| {
-            if f > load[a].0 {
-                load[a] = (f, n);
-            }
-        };
-        for e in sim.neighbor.pairs() {
-            if e.touching && !e.state.twin && e.normal_force > 0.0 {
-                let (i, j) = (e.i as usize, e.j as usize);
-                let n = unit_or_fallback::<D>(p.pos[i] - p.pos[j]);
-                raise(i, e.normal_force, n);
-                raise(j, e.normal_force, -n);
-            }
-        }
-        for c in &sim.wall_contacts {
-            if c.normal_force > 0.0 {
-                let i = c.particle as usize;
-                let n = sim.walls[c.wall as usize]
-                    .touch(sim.time, p.pos[i], p.radius[i])
-                    .map_or_else(D::fallback_normal, |t| t.normal);
-                raise(i, c.normal_force, n);
-            }
-        }
-        model.particle_peaks.align(&p.id);
-        let strength = model.strength;
-        let rng = &mut sim.rng;
-        for (a, (peak, &(force, normal))) in model
-            .particle_peaks
-            .peaks_mut()
-            .iter_mut()
-            .zip(load.iter())
-            .enumerate()
-        {
+    /// Reading (a): each grain's largest normal force `F_i` against its episode peak
+    /// (the conditional draw of Eq. 15, MODEL.md section 4).
+    fn decide_per_particle<H>(&mut self, parts: SceneParts<'_, D, H, BreakPairState>) {
+        let p = parts.particles;
+        largest_loads(&mut self.load, &parts);
+        self.particle_peaks.align(&p.id);
+        let peaks = self.particle_peaks.peaks_mut();
+        for (a, (peak, &(force, normal))) in peaks.iter_mut().zip(self.load.iter()).enumerate() {
             if force <= 0.0 {
                 *peak = 0.0;
                 continue;
@@ -604,118 +427,74 @@ impl<D: Dim, F: Fragmenter> WeibullBreakage<D, F> {
             if force <= *peak {
                 continue;
             }
-            if p.flags[a].is_breakable()
-                && strength.breaks_on_rise::<D, _>(p.radius[a], *peak, force, rng)
-            {
-                model.candidates.push(Candidate {
-                    id: p.id[a],
-                    force,
-                    normal,
-                });
-            }
+            let drawn = draw_break(&self.strength, p, a, *peak, (force, normal), parts.rng);
+            self.candidates.extend(drawn);
             *peak = force;
         }
     }
 
-    /// Reading (b): each contact's force against its own peak.
-    fn decide_per_contact<L: ContactLaw<D>, I: Integrator<D>>(sim: &mut Simulation<D, L, I, Self>) {
-        let model = &mut sim.breakage;
-        let p = &sim.particles;
-        let rng = &mut sim.rng;
-        let strength = model.strength;
-        let mut consider = |state: &mut BreakPairState,
-                            force: f64,
-                            a: usize,
-                            normal: D::Vector,
-                            out: &mut Vec<Candidate<D>>| {
-            if p.flags[a].is_breakable()
-                && strength.breaks_on_rise::<D, _>(p.radius[a], state.peak, force, rng)
-            {
-                out.push(Candidate {
-                    id: p.id[a],
-                    force,
-                    normal,
-                });
-            }
-        };
-        for e in sim.neighbor.pairs_mut() {
+    /// Reading (b): each contact's force against its own peak (the conditional draw of
+    /// Eq. 15 per contact site, MODEL.md section 4), for both partners of a pair; twin
+    /// pairs are no stress source.
+    fn decide_per_contact<H>(&mut self, parts: SceneParts<'_, D, H, BreakPairState>) {
+        let (p, rng, strength) = (parts.particles, parts.rng, &self.strength);
+        for e in parts.pairs.iter_mut() {
             if !e.touching || e.state.twin || e.normal_force <= e.state.peak {
                 continue;
             }
             let (i, j) = (e.i as usize, e.j as usize);
             let f = e.normal_force;
             let n = unit_or_fallback::<D>(p.pos[i] - p.pos[j]);
-            consider(&mut e.state, f, i, n, &mut model.candidates);
-            consider(&mut e.state, f, j, -n, &mut model.candidates);
+            let peak = e.state.peak;
+            self.candidates
+                .extend(draw_break(strength, p, i, peak, (f, n), rng));
+            self.candidates
+                .extend(draw_break(strength, p, j, peak, (f, -n), rng));
             e.state.peak = f;
         }
-        for c in &mut sim.wall_contacts {
+        for c in parts.wall_contacts.iter_mut() {
             if c.normal_force <= c.state.peak {
                 continue;
             }
-            let i = c.particle as usize;
             let f = c.normal_force;
-            let n = sim.walls[c.wall as usize]
-                .touch(sim.time, p.pos[i], p.radius[i])
-                .map_or_else(D::fallback_normal, |t| t.normal);
-            consider(&mut c.state, f, i, n, &mut model.candidates);
+            let n = wall_normal(parts.walls, parts.time, p, c);
+            let drawn = draw_break(strength, p, c.particle as usize, c.state.peak, (f, n), rng);
+            self.candidates.extend(drawn);
             c.state.peak = f;
         }
     }
 
-    /// Inserts raw particles while the booked mass covers one.
-    fn feed_step<L: ContactLaw<D>, I: Integrator<D>>(
-        sim: &mut Simulation<D, L, I, Self>,
+    /// Inserts raw particles while the booked mass covers one (section 3.2), each at a
+    /// free place of the feed region with its mass debited.
+    fn feed_step<L: ContactLaw<D>>(
+        &mut self,
+        scene: &mut SceneEdit<'_, D, L, BreakPairState>,
     ) -> Result<(), StepError> {
-        let Some(feed) = sim.breakage.feed else {
+        let Some(feed) = self.feed else {
             return Ok(());
         };
         // Checked at build time (`validate_scene`); a scene cannot lose materials.
-        let Some(m_raw) = sim.mass_of(feed.radius, feed.material) else {
-            return Err(StepError::Edit {
-                step: sim.step,
-                source: ConfigError::UnknownMaterial {
-                    index: sim.particles.len(),
-                    material: feed.material as usize,
-                    count: sim.densities.len(),
-                },
-            });
+        let Some(m_raw) = scene.mass_of(feed.radius, feed.material) else {
+            return Err(scene.edit_error(ConfigError::UnknownMaterial {
+                index: scene.particles().len(),
+                material: feed.material as usize,
+                count: scene.materials(),
+            }));
         };
-        while sim.breakage.booked_mass >= m_raw {
-            let mut found = None;
-            for attempt in 1..=feed.max_attempts {
-                let x = feed.region.sample(&mut sim.rng);
-                if is_free(&sim.particles, &sim.walls, sim.time, x, feed.radius) {
-                    found = Some((x, attempt));
-                    break;
-                }
-            }
-            let Some((x, attempts)) = found else {
-                sim.breakage.failed_feed_steps += 1;
-                if sim.breakage.failed_feed_steps > feed.max_failed_steps {
-                    return Err(StepError::Edit {
-                        step: sim.step,
-                        source: ConfigError::NoFreePlace {
-                            radius: feed.radius,
-                            attempts: feed.max_attempts * sim.breakage.failed_feed_steps as usize,
-                        },
-                    });
-                }
-                return Ok(());
+        while self.booked_mass >= m_raw {
+            let Some((x, attempts)) = free_place(&feed, scene) else {
+                return self.feed_failed(&feed, scene);
             };
             let spec = ParticleSpec::new(x, feed.radius)
                 .with_velocity(feed.velocity)
                 .with_material(feed.material);
-            let step = sim.step;
-            let id = sim
+            let id = scene
                 .insert_with_mass(spec, m_raw)
-                .map_err(|source| StepError::Edit { step, source })?;
-            let time = sim.time;
-            let model = &mut sim.breakage;
-            model.failed_feed_steps = 0;
-            model.booked_mass -= m_raw;
-            model.log.push(BreakageEvent::Insertion(Insertion {
-                time,
+                .map_err(|source| scene.edit_error(source))?;
+            self.failed_feed_steps = 0;
+            self.booked_mass -= m_raw;
+            self.log.push(BreakageEvent::Insertion(Insertion {
+                time: scene.time(),
                 id,
                 radius: feed.radius,
                 mass: m_raw,
@@ -725,6 +504,109 @@ impl<D: Dim, F: Fragmenter> WeibullBreakage<D, F> {
         }
         Ok(())
     }
+
+    /// Counts a step whose feed found no free place; an error once more than
+    /// [`FeedRecipe::max_failed_steps`] steps in a row failed.
+    fn feed_failed<L: ContactLaw<D>>(
+        &mut self,
+        feed: &FeedRecipe<D>,
+        scene: &SceneEdit<'_, D, L, BreakPairState>,
+    ) -> Result<(), StepError> {
+        self.failed_feed_steps += 1;
+        if self.failed_feed_steps > feed.max_failed_steps {
+            return Err(scene.edit_error(ConfigError::NoFreePlace {
+                radius: feed.radius,
+                attempts: feed.max_attempts * self.failed_feed_steps as usize,
+            }));
+        }
+        Ok(())
+    }
+}
+
+/// The first of [`FeedRecipe::max_attempts`] random places in the feed region where a raw
+/// particle overlaps nothing, with the attempt that found it.
+fn free_place<D: Dim, L: ContactLaw<D>>(
+    feed: &FeedRecipe<D>,
+    scene: &mut SceneEdit<'_, D, L, BreakPairState>,
+) -> Option<(D::Vector, usize)> {
+    for attempt in 1..=feed.max_attempts {
+        let x = feed.region.sample(scene.rng());
+        if is_free(
+            scene.particles(),
+            scene.walls(),
+            scene.time(),
+            x,
+            feed.radius,
+        ) {
+            return Some((x, attempt));
+        }
+    }
+    None
+}
+
+/// Partner `a` of a contact whose normal force rose from `peak` to `force` along `normal`
+/// (`load`): breaks with the conditional probability
+/// `1 - (1 - P(R, F)) / (1 - P(R, F_peak))` ([`Weibull::breaks_on_rise`], Eq. 15) if it is
+/// breakable (no draw otherwise).
+fn draw_break<D: Dim, G: Rng + ?Sized>(
+    strength: &Weibull,
+    p: &Particles<D>,
+    a: usize,
+    peak: f64,
+    (force, normal): (f64, D::Vector),
+    rng: &mut G,
+) -> Option<Candidate<D>> {
+    (p.flags[a].is_breakable() && strength.breaks_on_rise::<D, _>(p.radius[a], peak, force, rng))
+        .then(|| Candidate {
+            id: p.id[a],
+            force,
+            normal,
+        })
+}
+
+/// Reading (a)'s load: each particle's largest normal force of this step over its pair
+/// (twins excluded) and wall contacts, with the unit normal of that contact (towards the
+/// particle); `(0, fallback)` for an unloaded particle.
+fn largest_loads<D: Dim, H>(
+    load: &mut Vec<(f64, D::Vector)>,
+    parts: &SceneParts<'_, D, H, BreakPairState>,
+) {
+    let p = parts.particles;
+    load.clear();
+    load.resize(p.len(), (0.0, D::fallback_normal()));
+    let mut raise = |a: usize, f: f64, n: D::Vector| {
+        if f > load[a].0 {
+            load[a] = (f, n);
+        }
+    };
+    for e in parts.pairs.iter() {
+        if e.touching && !e.state.twin && e.normal_force > 0.0 {
+            let (i, j) = (e.i as usize, e.j as usize);
+            let n = unit_or_fallback::<D>(p.pos[i] - p.pos[j]);
+            raise(i, e.normal_force, n);
+            raise(j, e.normal_force, -n);
+        }
+    }
+    for c in parts.wall_contacts.iter() {
+        if c.normal_force > 0.0 {
+            let n = wall_normal(parts.walls, parts.time, p, c);
+            raise(c.particle as usize, c.normal_force, n);
+        }
+    }
+}
+
+/// The wall's unit normal (towards the particle) of wall contact `c` at `time`, or the
+/// fallback normal if the particle no longer touches it.
+fn wall_normal<D: Dim, H, S>(
+    walls: &[WallShape<D>],
+    time: f64,
+    p: &Particles<D>,
+    c: &WallContact<H, S>,
+) -> D::Vector {
+    let i = c.particle as usize;
+    walls[c.wall as usize]
+        .touch(time, p.pos[i], p.radius[i])
+        .map_or_else(D::fallback_normal, |t| t.normal)
 }
 
 impl<D: Dim, F: Fragmenter> Breakage<D> for WeibullBreakage<D, F> {
@@ -764,25 +646,25 @@ impl<D: Dim, F: Fragmenter> Breakage<D> for WeibullBreakage<D, F> {
         }
     }
 
-    fn after_step<L: ContactLaw<D>, I: Integrator<D>>(
-        sim: &mut Simulation<D, L, I, Self>,
+    fn after_step<L: ContactLaw<D>>(
+        &mut self,
+        scene: &mut SceneEdit<'_, D, L, BreakPairState>,
     ) -> Result<(), StepError> {
         // The pair list was rebuilt before this step's forces: seeded twins are in it now.
-        sim.breakage.seeded.clear();
-        Self::decide(sim);
-        if !sim.breakage.candidates.is_empty() {
-            let candidates = std::mem::take(&mut sim.breakage.candidates);
+        self.seeded.clear();
+        self.decide(scene);
+        if !self.candidates.is_empty() {
+            let candidates = std::mem::take(&mut self.candidates);
             for c in &candidates {
-                if sim.particles.index(c.id).is_none() {
+                if scene.particles().index(c.id).is_none() {
                     continue;
                 }
-                let step = sim.step;
-                Self::fracture(sim, c.id, c.normal, c.force)
-                    .map_err(|source| StepError::Edit { step, source })?;
+                self.fracture(scene, c.id, c.normal, c.force)
+                    .map_err(|source| scene.edit_error(source))?;
             }
-            sim.breakage.candidates = candidates;
+            self.candidates = candidates;
         }
-        Self::feed_step(sim)
+        self.feed_step(scene)
     }
 }
 

@@ -8,7 +8,7 @@ use crate::dim::{Dim, VectorOps};
 use crate::error::{non_negative, positive, ConfigError};
 use crate::integrate::Integrator;
 use crate::neighbor::NeighborList;
-use crate::particles::{Kind, ParticleSpec, Particles};
+use crate::particles::{check_mass, Kind, ParticleSpec, Particles};
 use rand::SeedableRng;
 
 /// Default number of time steps per contact time of the stiffest contact.
@@ -463,20 +463,6 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
         sim.dt = dt;
         sim.initialise();
         Ok(sim)
-    }
-}
-
-/// `Ok` when a particle of `radius` and `mass` has a finite, positive mass and moment of
-/// inertia with finite inverses; else what was expected of the radius (a radius of 1e-300
-/// has mass 0, one of 1e200 an infinite mass: both used to surface as a misnamed `dt` or
-/// `gamma_n` error).
-pub(crate) fn check_mass<D: Dim>(radius: f64, mass: f64) -> Result<(), &'static str> {
-    let inertia = D::INERTIA_FACTOR * mass * radius * radius;
-    let ok = |x: f64| x.is_finite() && x > 0.0 && (1.0 / x).is_finite();
-    if ok(mass) && ok(inertia) {
-        Ok(())
-    } else {
-        Err("a radius whose mass and moment of inertia (density x volume) are finite and > 0")
     }
 }
 

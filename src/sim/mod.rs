@@ -21,10 +21,12 @@
 //! The simulation owns all state; its only other fields are reusable scratch buffers.
 
 mod builder;
+mod edit;
 mod kernel;
 #[cfg(feature = "parallel")]
 mod owned;
 
+pub use crate::scene::WallContact;
 pub use builder::{SimulationBuilder, DEFAULT_MAX_DT_REDUCTION, DEFAULT_STEPS_PER_CONTACT};
 
 use crate::boundary::{DrivenGroup, WallShape};
@@ -37,25 +39,7 @@ use crate::error::{positive, ConfigError, StepError};
 use crate::frame::{Frame, FrameContact, Partner};
 use crate::integrate::Integrator;
 use crate::neighbor::NeighborList;
-use crate::particles::{ParticleId, ParticleSpec, Particles};
-
-/// A contact between a particle and an analytic wall, with its per-contact state.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct WallContact<H, S> {
-    /// Dense index of the particle.
-    pub particle: u32,
-    /// Index of the wall.
-    pub wall: u32,
-    /// Contact-law history.
-    pub history: H,
-    /// Breakage per-contact state.
-    pub state: S,
-    /// Normal force of the last evaluation (force units).
-    pub normal_force: f64,
-    /// Stable id of the particle.
-    pub id: ParticleId,
-}
+use crate::particles::{ParticleId, Particles};
 
 /// The contact whose effective mass sets the contact part of the time-step bound
 /// ([`Simulation::limiting_contact`], named by [`ConfigError::TimeStepTooLarge`]): the
@@ -575,7 +559,8 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
             return Err(e);
         }
         let edits = self.edits;
-        B::after_step(self)?;
+        let (model, mut scene) = self.scene_and_model();
+        model.after_step(&mut scene)?;
         if !finite {
             self.find_non_finite()
         } else if self.edits != edits {
@@ -868,148 +853,6 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 });
             }
         }
-    }
-
-    // ---------------------------------------------------------------- edits
-
-    /// Inserts a particle during the run; returns its id. Its mass follows from its radius
-    /// and material. The pair list is rebuilt before the next force evaluation.
-    ///
-    /// A particle that would overlap another particle or a wall is refused unless overlaps
-    /// were allowed ([`SimulationBuilder::allow_initial_overlap`],
-    /// [`Self::set_allow_overlap`]): the contact law would turn the overlap `xi` into an
-    /// elastic energy `Y xi^2 / 2` released in one contact time, a silent explosion. When
-    /// allowed, an overlap deeper than the smaller radius stops the next step with
-    /// [`StepError::Interpenetration`]. The check is a scan over all particles and walls
-    /// (O(N) per insertion).
-    ///
-    /// # Errors
-    /// [`ConfigError::InvalidParticle`], [`ConfigError::UnknownMaterial`] or
-    /// [`ConfigError::InsertionOverlap`].
-    pub fn insert(&mut self, spec: ParticleSpec<D>) -> Result<ParticleId, ConfigError> {
-        self.validate_spec(&spec)?;
-        if !self.allow_overlap {
-            self.check_free(&spec)?;
-        }
-        let mass = self.densities[spec.material as usize] * D::volume(spec.radius, self.thickness);
-        builder::check_mass::<D>(spec.radius, mass).map_err(|expected| {
-            ConfigError::InvalidParticle {
-                index: self.particles.len(),
-                quantity: "radius",
-                value: spec.radius,
-                expected,
-            }
-        })?;
-        self.insert_with_mass(spec, mass)
-    }
-
-    /// Radius, state and material of a particle to insert.
-    fn validate_spec(&self, spec: &ParticleSpec<D>) -> Result<(), ConfigError> {
-        let index = self.particles.len();
-        let bad = |quantity, value, expected| ConfigError::InvalidParticle {
-            index,
-            quantity,
-            value,
-            expected,
-        };
-        if !(spec.radius.is_finite() && spec.radius > 0.0) {
-            return Err(bad("radius", spec.radius, "a finite value > 0"));
-        }
-        if !spec.position.is_finite() || !spec.velocity.is_finite() || !spec.spin.is_finite() {
-            return Err(bad("state", f64::NAN, "finite position, velocity and spin"));
-        }
-        if spec.material as usize >= self.densities.len() {
-            return Err(ConfigError::UnknownMaterial {
-                index,
-                material: spec.material as usize,
-                count: self.densities.len(),
-            });
-        }
-        Ok(())
-    }
-
-    /// Whether [`Self::insert`] accepts overlapping particles.
-    pub fn set_allow_overlap(&mut self, allow: bool) {
-        self.allow_overlap = allow;
-    }
-
-    /// Refuses a particle that overlaps a particle or a wall.
-    fn check_free(&self, spec: &ParticleSpec<D>) -> Result<(), ConfigError> {
-        let p = &self.particles;
-        for i in 0..p.len() {
-            let overlap = spec.radius + p.radius[i] - (spec.position - p.pos[i]).length();
-            if overlap > 0.0 {
-                return Err(ConfigError::InsertionOverlap {
-                    particle: Some(p.id[i]),
-                    wall: None,
-                    overlap,
-                });
-            }
-        }
-        for (w, wall) in self.walls.iter().enumerate() {
-            if let Some(t) = wall.touch(self.time, spec.position, spec.radius) {
-                return Err(ConfigError::InsertionOverlap {
-                    particle: None,
-                    wall: Some(w),
-                    overlap: t.overlap,
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// Inserts a particle with an explicit mass (for exact mass bookkeeping of fragments).
-    /// The particle is not checked for overlaps (fragments are born inside their parent).
-    ///
-    /// # Errors
-    /// [`ConfigError::InvalidParticle`] for an invalid radius or state, or a mass (or the
-    /// moment of inertia it gives) that is not finite and > 0;
-    /// [`ConfigError::UnknownMaterial`]; [`ConfigError::TooMany`] above
-    /// [`crate::MAX_PARTICLES`].
-    pub fn insert_with_mass(
-        &mut self,
-        spec: ParticleSpec<D>,
-        mass: f64,
-    ) -> Result<ParticleId, ConfigError> {
-        self.validate_spec(&spec)?;
-        if builder::check_mass::<D>(spec.radius, mass).is_err() {
-            return Err(ConfigError::InvalidParticle {
-                index: self.particles.len(),
-                quantity: "mass",
-                value: mass,
-                expected: "a finite value > 0 with a finite, positive moment of inertia",
-            });
-        }
-        crate::particles::check_count("particles", self.particles.len() + 1)?;
-        let id = self.particles.push(&spec, mass);
-        self.integrator.on_push(&self.particles, self.dt);
-        self.neighbor.invalidate();
-        self.structure_changed = true;
-        self.edits += 1;
-        Ok(id)
-    }
-
-    /// Removes a particle during the run.
-    ///
-    /// # Errors
-    /// [`ConfigError::UnknownParticle`] for an id that is not live.
-    pub fn remove(&mut self, id: ParticleId) -> Result<(), ConfigError> {
-        let i = self
-            .particles
-            .index(id)
-            .ok_or(ConfigError::UnknownParticle(id))?;
-        self.particles.swap_remove(i);
-        self.integrator.on_swap_remove(i);
-        self.neighbor.invalidate();
-        self.structure_changed = true;
-        self.edits += 1;
-        Ok(())
-    }
-
-    /// Sets the per-pair state of the pair `(a, b)` (carried into the next pair-list
-    /// rebuild), e.g. to mark two fresh fragments as twins.
-    pub fn seed_pair_state(&mut self, a: ParticleId, b: ParticleId, state: B::PairState) {
-        self.neighbor.seed_state(a, b, L::History::default(), state);
     }
 
     // ---------------------------------------------------------------- observers
