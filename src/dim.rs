@@ -183,6 +183,10 @@ pub trait Dim:
     /// computed as `t (v . t)` on the tangent `t = perp(normal)` (the same vector, fewer
     /// operations).
     fn tangential_part(v: Self::Vector, normal: Self::Vector) -> Self::Vector;
+    /// The twisting part of a spin (or torque) `w` about the unit contact `normal`:
+    /// `(w . n) n` in 3D, zero in 2D (a disk's spin is perpendicular to every in-plane
+    /// normal, so 2D contacts have no twist). The rolling part is `w - twist_part(w, n)`.
+    fn twist_part(w: Self::Angular, normal: Self::Vector) -> Self::Angular;
     /// Viscous friction capped by Coulomb: `-slip min(m_gamma, cap / |slip|)` (force), for
     /// a slip velocity `slip` perpendicular to the unit contact `normal`, a viscous
     /// coefficient `m_gamma` (mass / time, `m_eff gamma_T` in Eq. 5) and the Coulomb cap
@@ -264,6 +268,10 @@ impl Dim for D2 {
         t * v.dot(t)
     }
     #[inline]
+    fn twist_part(_w: f64, _normal: DVec2) -> f64 {
+        0.0
+    }
+    #[inline]
     fn capped_viscous(slip: DVec2, normal: DVec2, m_gamma: f64, cap: f64) -> DVec2 {
         let t = normal.perp();
         t * -clamp_keep_nan(m_gamma * slip.dot(t), cap)
@@ -321,6 +329,10 @@ impl Dim for D3 {
     #[inline]
     fn tangential_part(v: DVec3, normal: DVec3) -> DVec3 {
         v - normal * v.dot(normal)
+    }
+    #[inline]
+    fn twist_part(w: DVec3, normal: DVec3) -> DVec3 {
+        normal * w.dot(normal)
     }
     #[inline]
     fn capped_viscous(slip: DVec3, _normal: DVec3, m_gamma: f64, cap: f64) -> DVec3 {
@@ -381,6 +393,15 @@ mod tests {
         assert!((f.length() - 0.5).abs() < 1e-15 && f.dot(t2) < 0.0);
         assert!(D2::capped_viscous(t2 * f64::NAN, n2, 2.0, 0.5).x.is_nan());
         assert!(D2::capped_viscous(t2 * 0.3, n2, f64::NAN, 0.5).x.is_nan());
+    }
+
+    #[test]
+    fn twist_part_is_the_spin_about_the_normal() {
+        assert_eq!(D2::twist_part(3.0, DVec2::new(0.6, 0.8)), 0.0);
+        let n = DVec3::new(0.0, 0.6, 0.8);
+        let w = DVec3::new(2.0, 1.0, -0.5);
+        assert!((D3::twist_part(w, n) - n * 0.2).length() < 1e-15);
+        assert!(D3::twist_part(w, n).cross(n).length() < 1e-15);
     }
 
     #[test]

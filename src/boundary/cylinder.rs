@@ -173,6 +173,10 @@ impl<D: Dim> Wall<D> for Cylinder<D> {
     fn max_speed(&self) -> f64 {
         self.omega.abs() * self.radius
     }
+
+    fn angular_velocity(&self, t: f64) -> D::Angular {
+        self.axis * self.omega_at(t)
+    }
 }
 
 #[cfg(test)]

@@ -17,7 +17,7 @@
 //! any history.
 
 use crate::breakage::Breakage;
-use crate::contact::{wall_geometry, ContactLaw};
+use crate::contact::{wall_geometry, ContactLaw, RollingKinematics};
 use crate::dim::{Dim, VectorOps};
 use crate::integrate::Integrator;
 use crate::sim::Simulation;
@@ -107,7 +107,9 @@ pub fn group_load<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>>(
 /// about `centre`, from the current wall contacts. Each contact's reaction acts on the wall
 /// at `x_i - n a_i`, with `a_i` the particle's lever arm ([`crate::contact::LeverArm`]), so that particle and
 /// wall together conserve angular momentum; the drawn power is `F_i . v_s` with `v_s` the
-/// wall's surface velocity at the contact. `None` for an unknown wall.
+/// wall's surface velocity at the contact. A law's rolling couple `M`
+/// ([`ContactLaw::torque`]) puts `-M` on the wall and draws the power `M . w_wall`. `None`
+/// for an unknown wall.
 #[must_use]
 pub fn wall_load<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>>(
     sim: &Simulation<D, L, I, B>,
@@ -146,6 +148,14 @@ pub fn wall_load<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>>(
         load.force -= on_particle;
         load.torque -= D::cross(point - centre, on_particle);
         load.power += on_particle.dot(touch.surface_velocity);
+        if L::HAS_TORQUE {
+            // The law's couple M on the particle: -M on the wall, drawing power M . w_wall.
+            let w = shape.angular_velocity(sim.time());
+            let k = RollingKinematics::wall(p.spin[i], p.radius[i], p.mass[i], w);
+            let m = sim.law().torque(&g, &k, &mut history, &f);
+            load.torque -= m;
+            load.power += m.dot(w);
+        }
     }
     Some(load)
 }

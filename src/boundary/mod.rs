@@ -59,6 +59,12 @@ pub trait Wall<D: Dim>: Send + Sync + std::fmt::Debug {
     fn max_speed(&self) -> f64 {
         0.0
     }
+    /// Angular velocity of the wall at time `t` (rad / time; zero by default, as for a
+    /// translating plane): the spin a rolling torque is measured against
+    /// ([`crate::contact::RollingKinematics`]).
+    fn angular_velocity(&self, _t: f64) -> D::Angular {
+        D::Angular::ZERO
+    }
 }
 
 /// A plane wall `{x : (x - point) . normal = 0}` moving with constant `velocity`; particles
@@ -168,6 +174,16 @@ impl<D: Dim> WallShape<D> {
             Self::Plane(w) => w.touch(t, centre, radius),
             Self::Cylinder(w) => w.touch(t, centre, radius),
             Self::Custom(w) => w.touch(t, centre, radius),
+        }
+    }
+    /// Dispatches [`Wall::angular_velocity`].
+    #[inline]
+    #[must_use]
+    pub fn angular_velocity(&self, t: f64) -> D::Angular {
+        match self {
+            Self::Plane(w) => w.angular_velocity(t),
+            Self::Cylinder(w) => w.angular_velocity(t),
+            Self::Custom(w) => w.angular_velocity(t),
         }
     }
     /// Checks the wall's parameters again (the fields of [`Plane`] and [`Cylinder`] are

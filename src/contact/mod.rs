@@ -18,13 +18,17 @@
 //!   paper's dashpot and friction.
 //! - [`TouchResolved`]: a wrapper for any law that resolves touch and release inside the
 //!   time step (second-order restitution with dissipative laws).
+//! - [`RollingResistance`]: a wrapper that adds a rolling torque to any law, with the
+//!   constant directional torque ([`ConstantTorque`], type A) or the elastic-plastic
+//!   spring-dashpot ([`ElasticPlastic`], type C) of Ai et al. 2011 (`docs/rolling.md`).
 //!
 //! Sign conventions (MODEL.md section 1): `n = (r_i - r_j)/|r_i - r_j|` points from `j` to
 //! `i`; the slip of `i` relative to `j` at the contact point is
 //! `v_s = (v_i - v_j) - (R_i w_i + R_j w_j) x n` (2D: `w x n = w t` with `t` = `n` rotated by
 //! +90 degrees), and its tangential part is [`ContactGeometry::slip`]. With `F_T` the
 //! tangential force on `i`, the torques are `tau_i = -a_i n x F_T` and `tau_j = -a_j n x F_T`
-//! (same sign), `a` being the lever arm ([`LeverArm`]).
+//! (same sign), `a` being the lever arm ([`LeverArm`]). A law with
+//! [`ContactLaw::HAS_TORQUE`] adds a couple: `M` ([`ContactLaw::torque`]) on `i`, `-M` on `j`.
 
 mod geometry;
 mod hertz;
@@ -32,10 +36,11 @@ mod hertz_disk;
 mod history;
 mod mindlin;
 mod paper;
+mod rolling;
 mod touch;
 
 pub(crate) use geometry::touching_geometry;
-pub use geometry::{pair_geometry, wall_geometry, ContactGeometry, LeverArm};
+pub use geometry::{pair_geometry, wall_geometry, ContactGeometry, LeverArm, RollingKinematics};
 pub use hertz::{
     effective_modulus, Hertz, CONTACT_TIME_CONSTANT, CONTACT_TIME_FACTOR, RESTITUTION_C1,
 };
@@ -43,9 +48,10 @@ pub use hertz_disk::{HertzDisk, DISK_MAX_REDUCED_OVERLAP};
 pub use history::CundallStrack;
 pub use mindlin::{HertzMindlin, MindlinHistory};
 pub use paper::{NormalMode, PaperLaw};
+pub use rolling::{ConstantTorque, ElasticPlastic, RollingModel, RollingResistance, RollingState};
 pub use touch::{TouchHistory, TouchResolved};
 
-use crate::dim::Dim;
+use crate::dim::{Dim, VectorOps};
 use crate::error::ConfigError;
 
 /// Force returned by a contact law: normal magnitude (positive = repulsive, along `n` on `i`)
@@ -95,8 +101,30 @@ pub trait ContactLaw<D: Dim>: Clone + Send + Sync + std::fmt::Debug {
     /// Reset to `Default` when the contact opens.
     type History: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq;
 
+    /// `true` when the law returns a rolling or twisting torque from [`Self::torque`]. The
+    /// engine tests this constant, so for a law without torques (the default) the call and
+    /// the [`RollingKinematics`] it needs are compiled out of the force loop.
+    const HAS_TORQUE: bool = false;
+
     /// Force on particle `i` for a touching pair (`g.overlap > 0`).
     fn force(&self, g: &ContactGeometry<D>, history: &mut Self::History) -> ContactForce<D>;
+
+    /// Rolling and twisting torque `M` on particle `i` (force x length), for laws with
+    /// [`Self::HAS_TORQUE`]. The engine calls it after [`Self::force`] and after the
+    /// breakage model's force hook, with the final force `f` (so a cap `mu_r R_eff F_N` uses
+    /// the force that acts), and applies `M` to `i` and `-M` to `j` or to the wall: a
+    /// couple, no force. `k` carries the relative spin (see [`RollingKinematics`]); the law
+    /// may update its history here too. Defaults to zero.
+    #[inline]
+    fn torque(
+        &self,
+        _g: &ContactGeometry<D>,
+        _k: &RollingKinematics<D>,
+        _history: &mut Self::History,
+        _f: &ContactForce<D>,
+    ) -> D::Angular {
+        D::Angular::ZERO
+    }
 
     /// Time scales of the normal contact for effective mass `m_eff`.
     fn timescale(&self, m_eff: f64) -> ContactTimescale;

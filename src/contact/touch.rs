@@ -1,7 +1,7 @@
 //! Resolving the touch and release of a contact inside the time step
 //! ([`TouchResolved`]).
 
-use super::{ContactForce, ContactGeometry, ContactLaw, ContactTimescale};
+use super::{ContactForce, ContactGeometry, ContactLaw, ContactTimescale, RollingKinematics};
 use crate::dim::{Dim, VectorOps};
 use crate::error::ConfigError;
 
@@ -193,6 +193,19 @@ fn take_back<H, D: Dim>(h: &mut TouchHistory<H, D::Vector>, f: &mut ContactForce
 
 impl<D: Dim, L: ContactLaw<D>> ContactLaw<D> for TouchResolved<L> {
     type History = TouchHistory<L::History, D::Vector>;
+    const HAS_TORQUE: bool = L::HAS_TORQUE;
+
+    /// The wrapped law's torque (the touch and release corrections act on forces only).
+    #[inline(always)]
+    fn torque(
+        &self,
+        g: &ContactGeometry<D>,
+        k: &RollingKinematics<D>,
+        h: &mut Self::History,
+        f: &ContactForce<D>,
+    ) -> D::Angular {
+        self.inner.torque(g, k, &mut h.inner, f)
+    }
 
     #[inline(always)]
     fn force(&self, g: &ContactGeometry<D>, h: &mut Self::History) -> ContactForce<D> {

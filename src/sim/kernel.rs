@@ -1,7 +1,7 @@
 //! The per-pair force kernel shared by the serial and the parallel force loops.
 
 use crate::breakage::Breakage;
-use crate::contact::{touching_geometry, ContactLaw, LeverArm};
+use crate::contact::{touching_geometry, ContactLaw, LeverArm, RollingKinematics};
 use crate::dim::{Dim, VectorOps};
 use crate::neighbor::PairEntry;
 
@@ -37,7 +37,8 @@ pub(super) struct Context<'a, L, B> {
     pub lever_arm: LeverArm,
 }
 
-/// Result of one touching pair: force on `i` (the opposite acts on `j`) and both torques.
+/// Result of one touching pair: force on `i` (the opposite acts on `j`) and both torques
+/// (the lever-arm torques of `F_T` plus the law's couple, if it has one).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct PairForce<D: Dim> {
     pub force: D::Vector,
@@ -87,10 +88,24 @@ pub(super) fn pair<D: Dim, L: ContactLaw<D>, B: Breakage<D>>(
     let smaller = if ri < rj { ri } else { rj };
     let deep = g.overlap > smaller && !ctx.breakage.allows_deep_overlap(&e.state);
     let nxt = D::cross(g.normal, f.tangential);
+    let mut torque_i = -(nxt * ctx.lever_arm.length(g.radius_i, g.overlap));
+    let mut torque_j = -(nxt * ctx.lever_arm.length(g.radius_j, g.overlap));
+    // A compile-time constant: laws without torques keep the loop above unchanged.
+    if L::HAS_TORQUE {
+        let k = RollingKinematics::pair(
+            (c.spin[i], c.spin[j]),
+            (ri, rj),
+            (c.inv_mass[i], c.inv_mass[j]),
+        );
+        let m = ctx.law.torque(&g, &k, &mut e.history, &f);
+        // A couple: M on i, -M on j.
+        torque_i += m;
+        torque_j -= m;
+    }
     Some(PairForce {
         force: g.normal * f.normal + f.tangential,
-        torque_i: -(nxt * ctx.lever_arm.length(g.radius_i, g.overlap)),
-        torque_j: -(nxt * ctx.lever_arm.length(g.radius_j, g.overlap)),
+        torque_i,
+        torque_j,
         overlap: g.overlap,
         deep,
     })

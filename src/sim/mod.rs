@@ -31,6 +31,7 @@ use crate::boundary::{DrivenGroup, WallShape};
 use crate::breakage::{Breakage, NoBreakage};
 use crate::contact::{
     pair_geometry, wall_geometry, ContactForce, ContactGeometry, ContactLaw, LeverArm,
+    RollingKinematics,
 };
 use crate::dim::{Dim, VectorOps};
 use crate::error::{positive, ConfigError, StepError};
@@ -783,6 +784,16 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 p.force[i] += g.normal * f.normal + f.tangential;
                 p.torque[i] -=
                     D::cross(g.normal, f.tangential) * self.lever_arm.length(g.radius_i, g.overlap);
+                if L::HAS_TORQUE {
+                    // The couple's reaction -M acts on the wall (see `boundary::wall_load`).
+                    let k = RollingKinematics::wall(
+                        p.spin[i],
+                        p.radius[i],
+                        p.mass[i],
+                        wall.angular_velocity(t),
+                    );
+                    p.torque[i] += self.law.torque(&g, &k, &mut history, &f);
+                }
                 self.wall_contacts.push(WallContact {
                     particle: i as u32,
                     wall: w as u32,
