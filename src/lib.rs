@@ -68,4 +68,8 @@ pub mod prelude {
     pub use crate::integrate::{Gear6, Integrator, SymplecticEuler, VelocityVerlet};
     pub use crate::particles::{ParticleId, ParticleSpec};
     pub use crate::sim::Simulation;
+    // Rolling resistance (issue 11).
+    pub use crate::contact::{
+        ConstantTorque, ElasticPlastic, RollingKinematics, RollingResistance,
+    };
 }

@@ -15,11 +15,14 @@
 //! - [`check_coulomb_cap`]: `|F_T| <= mu |F_N|` (up to rounding) and `F_T` perpendicular to
 //!   `n`, over repeated evaluations so that history laws build up their state;
 //! - [`check_action_reaction`]: through the engine, the force on `j` is minus the force on
-//!   `i`, the torques are `-a n x F_T` on both (same sign, MODEL.md section 1), and
+//!   `i`, the torques are `-a n x F_T` on both (same sign, MODEL.md section 1) plus the law's
+//!   couple `M` on `i` and `-M` on `j`, the law's torque seen from `j` is `-M`, and
 //!   exchanging the bodies' order changes nothing physical;
-//! - [`check_objectivity`]: rotating, translating and boosting the pair rotates the force;
-//! - [`check_dissipation`]: the dissipated power `-(F_N v_n + F_T . v_t) - dE_stored/dt` is
-//!   never negative (for laws meant to be dissipative);
+//! - [`check_objectivity`]: rotating, translating and boosting the pair rotates the force
+//!   and the law's torque;
+//! - [`check_dissipation`]: the dissipated power
+//!   `-(F_N v_n + F_T . v_t + M . w_rel) - dE_stored/dt` is never negative (for laws meant to
+//!   be dissipative; `M . w_rel` is the rolling work of a law with a torque);
 //! - [`check_unloading_continuity`]: a contact loaded in sliding and then unloaded along a
 //!   smooth path with a slightly reversed slip keeps a continuous tangential force (a
 //!   Coulomb reset that drops the spring's stored energy makes it jump);
@@ -79,7 +82,9 @@
 //! ```
 
 use crate::boundary::Plane;
-use crate::contact::{pair_geometry, ContactForce, ContactGeometry, ContactLaw, LeverArm};
+use crate::contact::{
+    pair_geometry, ContactForce, ContactGeometry, ContactLaw, LeverArm, RollingKinematics,
+};
 use crate::dim::{Dim, VectorOps};
 use crate::integrate::{SymplecticEuler, VelocityVerlet};
 use crate::particles::ParticleSpec;
@@ -158,6 +163,13 @@ impl<D: Dim> PairConfig<D> {
             (1.0 / mi, 1.0 / mj),
             self.dt,
         )
+    }
+    /// The engine's rotational kinematics of the pair (relative spin, `R_eff`, `I_r`), for
+    /// laws with a torque ([`ContactLaw::torque`]).
+    #[must_use]
+    pub fn kinematics(&self) -> RollingKinematics<D> {
+        let (mi, mj) = self.masses();
+        RollingKinematics::pair(self.spin, self.radius, (1.0 / mi, 1.0 / mj))
     }
     /// The same pair with `i` and `j` exchanged.
     #[must_use]
@@ -350,6 +362,23 @@ fn fail(msg: String) -> TestCaseError {
     TestCaseError::fail(msg)
 }
 
+/// One evaluation as the engine does it: the force, then (for laws with a torque) the
+/// torque on `i` from the same history and the force.
+fn evaluate<D: Dim, L: ContactLaw<D>>(
+    law: &L,
+    g: &ContactGeometry<D>,
+    k: &RollingKinematics<D>,
+    h: &mut L::History,
+) -> (ContactForce<D>, D::Angular) {
+    let f = law.force(g, h);
+    let m = if L::HAS_TORQUE {
+        law.torque(g, k, h, &f)
+    } else {
+        D::Angular::ZERO
+    };
+    (f, m)
+}
+
 /// The contact geometry of an overlapping configuration, or the failure the instantaneous
 /// checks report for a separated one.
 fn overlapping<D: Dim>(c: &PairConfig<D>) -> Result<ContactGeometry<D>, TestCaseError> {
@@ -400,7 +429,8 @@ pub fn check_zero_force_without_overlap<D: Dim, L: ContactLaw<D>>(
 }
 
 /// `|F_T| <= mu |F_N|` (relative rounding `1e-12`) and `F_T` perpendicular to the normal,
-/// over 20 successive evaluations of the same geometry (history laws accumulate state).
+/// over 20 successive evaluations of the same geometry (history laws accumulate state); the
+/// torque of a law with [`ContactLaw::HAS_TORQUE`] is finite.
 /// Laws without [`ContactLaw::friction_coefficient`] are only checked for perpendicularity.
 ///
 /// # Errors
@@ -410,12 +440,15 @@ pub fn check_coulomb_cap<D: Dim, L: ContactLaw<D>>(
     c: &PairConfig<D>,
 ) -> Result<(), TestCaseError> {
     let g = overlapping(c)?;
+    let kin = c.kinematics();
     let mut h = L::History::default();
     for k in 0..20 {
-        let f = law.force(&g, &mut h);
+        let (f, m) = evaluate(law, &g, &kin, &mut h);
         let ft = f.tangential.length();
-        if !(f.normal.is_finite() && f.tangential.is_finite()) {
-            return Err(fail(format!("evaluation {k}: non-finite force {f:?}")));
+        if !(f.normal.is_finite() && f.tangential.is_finite() && m.is_finite()) {
+            return Err(fail(format!(
+                "evaluation {k}: non-finite force {f:?} or torque {m:?}"
+            )));
         }
         if let Some(mu) = law.friction_coefficient() {
             let cap = mu * f.normal.abs();
@@ -440,9 +473,11 @@ fn rel_close<V: VectorOps>(a: V, b: V, scale: f64, tol: f64) -> bool {
 }
 
 /// Action = reaction through the engine: the force on `j` is minus the force on `i`; the
-/// torques are `-a_i n x F_T` and `-a_j n x F_T` (same sign), so with the contact-point
-/// lever arm the pair's total torque about the origin vanishes; exchanging the order of the
-/// two bodies leaves every physical force and torque unchanged (MODEL.md section 1).
+/// torques are `-a_i n x F_T + M` and `-a_j n x F_T - M` (same sign for the lever-arm part,
+/// MODEL.md section 1; `M` the law's couple, [`ContactLaw::torque`]), so with the
+/// contact-point lever arm the pair's total torque about the origin vanishes; exchanging the
+/// order of the two bodies leaves every physical force and torque unchanged, and the law's
+/// torque seen from `j` is minus the torque on `i` (`M(j, i) = -M(i, j)`).
 ///
 /// # Errors
 /// A [`TestCaseError`] describing the violation.
@@ -452,10 +487,29 @@ pub fn check_action_reaction<D: Dim, L: ContactLaw<D>>(
 ) -> Result<(), TestCaseError> {
     let g = overlapping(c)?;
     let tol = 1e-10;
-    // Radius lever arm: torque / R equal on both bodies.
+    let (f, m) = evaluate(law, &g, &c.kinematics(), &mut L::History::default());
+    if L::HAS_TORQUE {
+        let sw = c.swapped();
+        let gs = overlapping(&sw)?;
+        let (fs, ms) = evaluate(law, &gs, &sw.kinematics(), &mut L::History::default());
+        let mscale = m.length() + (f.normal.abs() + fs.normal.abs()) * g.radius_i.min(g.radius_j);
+        if !rel_close(ms, -m, mscale, tol) {
+            return Err(fail(format!(
+                "torque seen from j {ms:?} is not minus the torque on i {m:?}"
+            )));
+        }
+    }
+    // Radius lever arm: torque / R equal on both bodies once the couple is taken off.
     let ab = build_pair(law, c, LeverArm::Radius)?;
     let ba = build_pair(law, &c.swapped(), LeverArm::Radius)?;
     let (p, q) = (ab.particles(), ba.particles());
+    // The law's couple as the engine's first force evaluation has it (at the engine's dt).
+    let m = if L::HAS_TORQUE {
+        let ge = ContactGeometry { dt: ab.dt(), ..g };
+        evaluate(law, &ge, &c.kinematics(), &mut L::History::default()).1
+    } else {
+        m
+    };
     let scale = p.force[0].length().max(p.force[1].length());
     if !rel_close(p.force[0], -p.force[1], scale, tol) {
         return Err(fail(format!(
@@ -472,8 +526,8 @@ pub fn check_action_reaction<D: Dim, L: ContactLaw<D>>(
         )));
     }
     let (ta, tb) = (
-        p.torque[0] * (1.0 / c.radius.0),
-        p.torque[1] * (1.0 / c.radius.1),
+        (p.torque[0] - m) * (1.0 / c.radius.0),
+        (p.torque[1] + m) * (1.0 / c.radius.1),
     );
     let tscale = ta.length().max(tb.length());
     if !rel_close(ta, tb, tscale, tol) {
@@ -481,8 +535,8 @@ pub fn check_action_reaction<D: Dim, L: ContactLaw<D>>(
             "torques per lever arm differ (sign trap?): {ta:?} vs {tb:?}"
         )));
     }
-    let tq = q.torque[1] * (1.0 / c.radius.0);
-    if !rel_close(ta, tq, tscale, tol) {
+    let tq = (q.torque[1] - m) * (1.0 / c.radius.0);
+    if !rel_close(ta, tq, tscale + m.length() / c.radius.0, tol) {
         return Err(fail(format!(
             "swapping i and j changes the torque on body 1: {ta:?} vs {tq:?}"
         )));
@@ -503,7 +557,8 @@ pub fn check_action_reaction<D: Dim, L: ContactLaw<D>>(
 
 /// Objectivity: the force of the rigidly moved pair (see [`PairConfig::moved`]) is the
 /// rotated force: same `F_N`, `F_T' = R F_T` (relative tolerance `1e-9` plus the effect of
-/// rounding the moved coordinates, from the force's finite-difference sensitivities).
+/// rounding the moved coordinates, from the force's finite-difference sensitivities); the
+/// law's torque is the rotated torque, `M' = R M` (relative tolerance `1e-9`).
 ///
 /// # Errors
 /// A [`TestCaseError`] describing the violation.
@@ -520,6 +575,17 @@ pub fn check_objectivity<D: Dim, L: ContactLaw<D>>(
     let eval = |g: &ContactGeometry<D>| law.force(g, &mut L::History::default());
     let f = eval(&g);
     let fm = eval(&gm);
+    if L::HAS_TORQUE {
+        let (_, t) = evaluate(law, &g, &c.kinematics(), &mut L::History::default());
+        let (_, tm) = evaluate(law, &gm, &moved.kinematics(), &mut L::History::default());
+        let rotated = rotate_angular::<D>(t, m.rotation);
+        let tscale = t.length() + (f.normal.abs() + f.tangential.length()) * g.radius_i;
+        if (rotated - tm).length() > 1e-9 * tscale {
+            return Err(fail(format!(
+                "the torque does not rotate with the pair: R M = {rotated:?}, got {tm:?}"
+            )));
+        }
+    }
     // Rounding: moving the pair perturbs the overlap by about eps times the coordinates and
     // the velocities by eps times their size; the force may change by that times its
     // sensitivity (estimated by finite differences), which matters when F_N nearly cancels.
@@ -571,8 +637,9 @@ pub fn check_objectivity<D: Dim, L: ContactLaw<D>>(
     Ok(())
 }
 
-/// Dissipated power never negative: `D = -(F_N v_n + F_T . v_t) - dE_s/dt >= 0`, where the
-/// first term is the power the contact forces take from the relative motion and `E_s` the
+/// Dissipated power never negative: `D = -(F_N v_n + F_T . v_t + M . w_rel) - dE_s/dt >= 0`,
+/// where the first term is the power the contact forces and the law's couple `M` (on `i`;
+/// `-M` on `j`, so its power is `M . (w_i - w_j)`) take from the relative motion and `E_s` the
 /// law's [`ContactLaw::stored_energy`], its rate taken by a finite difference along the
 /// relative motion (with the law's own history update). For laws meant to be dissipative
 /// (or conservative); tolerance `1e-6` of the power scale.
@@ -584,27 +651,29 @@ pub fn check_dissipation<D: Dim, L: ContactLaw<D>>(
     c: &PairConfig<D>,
 ) -> Result<(), TestCaseError> {
     let g0 = overlapping(c)?;
+    let k = c.kinematics();
     // A small step along the relative motion: the overlap changes by -v_n delta.
     let speed = g0.normal_velocity.abs() + g0.slip.length() + 1e-30;
     let delta = 1e-6 * g0.overlap / speed;
     // Let history laws build up their state at the configuration's time step first.
     let mut h = L::History::default();
     for _ in 0..20 {
-        let _ = law.force(&g0, &mut h);
+        let _ = evaluate(law, &g0, &k, &mut h);
     }
     let mut g = g0;
     g.dt = delta;
-    let f: ContactForce<D> = law.force(&g, &mut h);
+    let (f, m) = evaluate(law, &g, &k, &mut h);
     let e0 = law.stored_energy(&g, &h);
     let mut g1 = g;
     g1.overlap = g.overlap - g.normal_velocity * delta;
     let mut h1 = h;
-    let _ = law.force(&g1, &mut h1);
+    let _ = evaluate(law, &g1, &k, &mut h1);
     let e1 = law.stored_energy(&g1, &h1);
-    let p_in = f.normal * g.normal_velocity + f.tangential.dot(g.slip);
+    let p_in = f.normal * g.normal_velocity + f.tangential.dot(g.slip) + m.dot(k.relative_spin);
     let dissipated = -p_in - (e1 - e0) / delta;
     let scale = f.normal.abs() * g.normal_velocity.abs()
         + f.tangential.length() * g.slip.length()
+        + m.length() * k.relative_spin.length()
         + law.stored_energy(&g, &h) / delta * 1e-9;
     if dissipated < -1e-6 * scale {
         return Err(fail(format!(
