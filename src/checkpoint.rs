@@ -93,7 +93,8 @@ use crate::breakage::{
     WeibullBreakage,
 };
 use crate::contact::{
-    ContactLaw, CundallStrack, Hertz, HertzDisk, HertzMindlin, LeverArm, PaperLaw, TouchResolved,
+    ContactLaw, CundallStrack, Hertz, HertzDisk, HertzMindlin, LeverArm, PaperLaw,
+    RollingResistance, TouchResolved,
 };
 use crate::dim::Dim;
 use crate::integrate::{Gear6, Integrator, SymplecticEuler, VelocityVerlet};
@@ -246,6 +247,17 @@ parameters_are_self!(PaperLaw, CundallStrack, Hertz, HertzMindlin, HertzDisk);
 impl<L> CheckpointPart for TouchResolved<L>
 where
     L: Clone + PartialEq + std::fmt::Debug + Serialize + DeserializeOwned,
+{
+    type Params = Self;
+    fn params(&self) -> Self {
+        self.clone()
+    }
+}
+
+impl<L, M> CheckpointPart for RollingResistance<L, M>
+where
+    L: Clone + PartialEq + std::fmt::Debug + Serialize + DeserializeOwned,
+    M: Clone + PartialEq + std::fmt::Debug + Serialize + DeserializeOwned,
 {
     type Params = Self;
     fn params(&self) -> Self {

@@ -238,3 +238,117 @@ fn rolling_couple_conserves_momentum_between_two_disks() {
     // And the couple did brake the relative spin.
     assert!(w1.abs() < w0.abs(), "relative spin {w0} -> {w1}");
 }
+
+#[cfg(feature = "serde")]
+#[test]
+fn type_c_run_resumes_bit_for_bit_from_a_checkpoint() {
+    // Mid-roll on the slope: the rolling spring is in the saved contact history.
+    let law = CundallStrack::default();
+    let model = ElasticPlastic::new(0.2, 0.3, law.stiffness).unwrap();
+    let law = RollingResistance::new(law, model).unwrap();
+    let mut a = rolling_body::<D2, _>(law, 1.0, 0.1);
+    a.run_for(0.01).unwrap();
+    let bytes = a.checkpoint_bytes().unwrap();
+    let mut b = Simulation::<D2, _, _>::load_checkpoint(
+        &mut bytes.as_slice(),
+        law,
+        VelocityVerlet::new(),
+        NoBreakage,
+    )
+    .unwrap();
+    a.run_for(0.01).unwrap();
+    b.run_for(0.01).unwrap();
+    assert_eq!(a.particles().pos, b.particles().pos);
+    assert_eq!(a.particles().spin, b.particles().spin);
+    assert_ne!(a.wall_contacts()[0].history.rolling, 0.0);
+    // Other rolling parameters are refused at restore.
+    let other = RollingResistance::new(
+        CundallStrack::default(),
+        ElasticPlastic::new(0.3, 0.3, 8e6).unwrap(),
+    )
+    .unwrap();
+    assert!(Simulation::<D2, _, _>::load_checkpoint(
+        &mut bytes.as_slice(),
+        other,
+        VelocityVerlet::new(),
+        NoBreakage
+    )
+    .is_err());
+}
+
+#[test]
+fn rotating_cylinder_takes_the_reaction_couple_and_draws_its_power() {
+    // A disk at rest at the bottom of a drum (analytic cylinder, M = 1 cm) turning at
+    // Omega = 2 rad/s, frictionless in sliding (mu = 0), model A: the relative spin is
+    // -Omega, so the couple on the disk is +mu_r R F_N; the drum takes -M (its normal
+    // force passes through the axis) and draws the power M Omega.
+    let (mu_r, omega) = (0.2, 2.0);
+    let law = PaperLaw {
+        mu: 0.0,
+        ..PaperLaw::default()
+    };
+    let law = RollingResistance::new(law, ConstantTorque::new(mu_r).unwrap()).unwrap();
+    let m = RHO * D2::volume(R, 1.0);
+    let overlap = m * G / 8.0e6;
+    let drum = Cylinder::<D2>::new(glam::DVec2::ZERO, 1.0)
+        .unwrap()
+        .rotating(omega, 0.0)
+        .unwrap();
+    let sim = Simulation::<D2, _, _>::builder(law, VelocityVerlet::new())
+        .density(RHO)
+        .thickness(1.0)
+        .gravity(glam::DVec2::new(0.0, -G))
+        .dt(DT)
+        .allow_initial_overlap(true)
+        .wall(drum)
+        .particle(ParticleSpec::new(
+            glam::DVec2::new(0.0, -1.0 + R - overlap),
+            R,
+        ))
+        .build()
+        .unwrap();
+    let f_n = 8.0e6 * overlap;
+    let couple = mu_r * R * f_n;
+    let tau = sim.particles().torque[0];
+    assert!(
+        (tau - couple).abs() < 1e-9 * couple,
+        "torque {tau}, want {couple}"
+    );
+    let load = grist::boundary::wall_load(&sim, 0, glam::DVec2::ZERO).unwrap();
+    assert!((load.torque + couple).abs() < 1e-9 * couple, "{load:?}");
+    assert!(
+        (load.power - couple * omega).abs() < 1e-9 * couple * omega,
+        "{load:?}"
+    );
+}
+
+#[test]
+fn driven_group_takes_the_reaction_couple() {
+    // The same disk on a fixed bar of driven disks: the bar's load carries -M through the
+    // reaction torques the engine accumulates on its members.
+    let law = PaperLaw {
+        mu: 0.0,
+        ..PaperLaw::default()
+    };
+    let law = RollingResistance::new(law, ConstantTorque::new(0.2).unwrap()).unwrap();
+    let mut b = Simulation::<D2, _, _>::builder(law, VelocityVerlet::new())
+        .density(RHO)
+        .thickness(1.0)
+        .dt(DT)
+        .allow_initial_overlap(true);
+    let bar = vec![b.push_particle(ParticleSpec::new(glam::DVec2::ZERO, R))];
+    let sim = b
+        .driven_group(bar, Motion::Fixed)
+        .particle(ParticleSpec::new(glam::DVec2::new(0.0, 1.9 * R), R).with_spin(-5.0))
+        .build()
+        .unwrap();
+    let p = sim.particles();
+    let couple = 0.2 * 0.5 * R * 8.0e6 * 0.1 * R; // mu_r R_eff F_N against w < 0
+    assert!(
+        (p.torque[1] - couple).abs() < 1e-9 * couple,
+        "{:?}",
+        p.torque
+    );
+    let load = grist::boundary::group_load(&sim, 0, glam::DVec2::ZERO).unwrap();
+    assert!((load.torque + couple).abs() < 1e-9 * couple, "{load:?}");
+}

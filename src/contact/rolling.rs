@@ -1,8 +1,10 @@
 //! Rolling resistance: a wrapper that adds a rolling torque to any contact law.
 //!
 //! Source: J. Ai, J.-F. Chen, J. M. Rotter, J. Y. Ooi, "Assessment of rolling resistance
-//! models in discrete element simulations", Powder Technology 206 (2011) 269-282, section 2
-//! (models A and C). Equations, derivations and measurements: `docs/rolling.md`.
+//! models in discrete element simulations", Powder Technology 206 (2011) 269-282, model types
+//! A and C (equations cross-checked against LIGGGHTS `rolling_friction epsd`, which
+//! implements model C from that paper). Equations, derivations and measurements:
+//! `docs/rolling.md`.
 //!
 //! With `R_r = R_eff` the effective rolling radius and `w_r` the rolling spin
 //! ([`RollingKinematics::rolling_spin`]), both models bound the torque by the full
@@ -82,9 +84,11 @@ fn positive(name: &'static str, value: f64) -> Result<(), ConfigError> {
 /// Model type A of Ai et al. (2011), the constant directional torque:
 /// `M_r = -(w_r / |w_r|) mu_r R_eff F_N`.
 ///
-/// Memoryless. Its torque does not vanish as `w_r -> 0`, so a body that has come to rest
-/// keeps flipping the torque's sign step by step (Ai et al. section 2.1 and 4.1; the spin
-/// jitters by `M_m dt / I`); [`ElasticPlastic`] comes to a true rest.
+/// Memoryless. Its torque does not vanish as `w_r -> 0`, so a body whose rolling has
+/// stopped keeps flipping the torque's sign step by step (the spin jitters by about
+/// `M_m dt / I_r`, and with velocity Verlet the two-step cycle leaves a creep of order
+/// `mu_r g dt`: 1.7e-3 cm/s measured at dt = 1e-5 s, `tests/rolling.rs`);
+/// [`ElasticPlastic`] comes to a true rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ConstantTorque {
