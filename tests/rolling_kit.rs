@@ -41,14 +41,14 @@ fn passes<D: Dim, L: ContactLaw<D>>(law: &L, cases: u32) {
         .unwrap();
 }
 
-fn type_a<L: Clone>(law: L) -> RollingResistance<L, ConstantTorque>
+fn type_a<L>(law: L) -> RollingResistance<L, ConstantTorque>
 where
     L: ContactLaw<D2>,
 {
     RollingResistance::new(law, ConstantTorque::new(0.2).unwrap()).unwrap()
 }
 
-fn type_c<L: Clone>(law: L, k_n: f64) -> RollingResistance<L, ElasticPlastic>
+fn type_c<L>(law: L, k_n: f64) -> RollingResistance<L, ElasticPlastic>
 where
     L: ContactLaw<D2>,
 {
