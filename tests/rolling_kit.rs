@@ -30,9 +30,15 @@ fn passes<D: Dim, L: ContactLaw<D>>(law: &L, cases: u32) {
                 check_action_reaction(law, &c)?;
                 check_objectivity(law, &c, &m)?;
                 check_dissipation(law, &c)?;
+                check_unloading_continuity(law, &c)?;
                 Ok(())
             },
         )
+        .unwrap();
+    runner(32, 13 + D::N as u64)
+        .run(&separated_pair::<D>(Scales::default()), |c| {
+            check_zero_force_without_overlap(law, &c)
+        })
         .unwrap();
     runner(8, 5 + D::N as u64)
         .run(&impact::<D>(Scales::default()), |i| {

@@ -285,7 +285,10 @@ pub struct RollingState<H, S> {
 }
 
 impl<L, M> RollingResistance<L, M> {
-    /// Wraps `law` with the rolling model `model`, both validated (in 2D and 3D alike).
+    /// Wraps `law` with the rolling model `model`, both validated (through their 2D
+    /// implementations; the crate's laws and models check the same parameters in 2D and 3D).
+    /// A user law implemented for 3D only can be wrapped with the struct literal
+    /// `RollingResistance { law, model }`: the simulation builder validates it too.
     ///
     /// # Errors
     /// [`ConfigError::InvalidParameter`] from the law's or the model's checks.
