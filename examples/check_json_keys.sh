@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs a short form of every example (not `paper`) and checks its command-line contract:
+# Runs a short form of every example (`paper` by its `plan`) and checks its command-line contract:
 # `--help` exits 0, an unknown option and an invalid value exit 2, and the final JSON line
 # on stdout has exactly the keys listed in `examples/json_keys.txt` (nested keys as dotted
 # paths, array elements as `[]`). With the `serde` feature built in, `ball_mill` is rerun
@@ -34,6 +34,8 @@ cases=(
   "long_run|--steps 10000|--steps abc"
   "throughput|--scene box --n 100 --steps 1000 --warm 10|--n 1"
   "work_precision|--quick --out $tmp/work_precision|--out"
+  "repose|--quick|--mu-r 2"
+  "paper|plan smoke --data $tmp/paper|smoke --jobs 0"
 )
 
 # Sorted key paths of one JSON object: `a`, `b.c`, `d.[].e`.

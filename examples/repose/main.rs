@@ -10,24 +10,56 @@
 
 mod pile;
 
+use clap::Parser;
 use pile::{run, PileSpec};
 
-const HELP: &str = "\
-repose: angle of repose of a 2D heap poured on a rough floor, against mu_r
+/// Angle of repose of a 2D heap poured on a rough floor, against the rolling friction
+/// coefficient mu_r.
+#[derive(Parser, Debug)]
+#[command(
+    name = "repose",
+    override_usage = "cargo run --release --example repose -- [OPTIONS]",
+    after_help = "Output: one JSON line: n, duration, dt, and per mu_r the angle (degrees), both \
+flanks, the heap height (cm) and the final kinetic energy per grain over m g d (settling \
+check). Exit code 2 on bad options, 1 when a run fails."
+)]
+struct Cli {
+    /// 100 grains, mu_r = 0 and 0.3, 0.7 s (the form tests/rolling_pile.rs runs); overrides
+    /// --n, --mu-r and --duration
+    #[arg(long)]
+    quick: bool,
+    /// Number of grains (20 to 2000)
+    #[arg(long, value_name = "N", default_value_t = 200,
+          value_parser = clap::value_parser!(u16).range(20..=2000))]
+    n: u16,
+    /// Comma-separated rolling friction coefficients, each in [0, 1]
+    #[arg(long = "mu-r", value_name = "LIST", value_delimiter = ',',
+          default_value = "0,0.1,0.3", value_parser = unit_interval)]
+    mu_r: Vec<f64>,
+    /// Simulated time in s (0.2 to 20)
+    #[arg(long, value_name = "T", default_value_t = 1.5, value_parser = duration)]
+    duration: f64,
+    /// Seed of radii and jitter
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    seed: u64,
+}
 
-USAGE: cargo run --release --example repose -- [OPTIONS]
+fn in_range(v: &str, lo: f64, hi: f64) -> Result<f64, String> {
+    let x: f64 = v.parse().map_err(|_| format!("{v:?} is not a number"))?;
+    if (lo..=hi).contains(&x) {
+        Ok(x)
+    } else {
+        Err(format!("{x} is outside [{lo}, {hi}]"))
+    }
+}
 
-OPTIONS:
-  --quick          100 grains, mu_r = 0 and 0.3, 0.7 s (the form tests/rolling_pile.rs runs)
-  --n N            number of grains (default 200; 20 to 2000)
-  --mu-r LIST      comma-separated rolling friction coefficients (default 0,0.1,0.3;
-                   each in [0, 1])
-  --duration T     simulated time in s (default 1.5; 0.2 to 20)
-  --seed S         seed of radii and jitter (default 1)
-  --help           this text
+fn unit_interval(v: &str) -> Result<f64, String> {
+    in_range(v, 0.0, 1.0)
+}
 
-OUTPUT: one JSON line: n, duration, dt, and per mu_r the angle (degrees), both flanks, the
-heap height (cm) and the final kinetic energy per grain over m g d (settling check).";
+fn duration(v: &str) -> Result<f64, String> {
+    in_range(v, 0.2, 20.0)
+}
 
 struct Options {
     n: usize,
@@ -36,62 +68,27 @@ struct Options {
     seed: u64,
 }
 
-fn number(name: &str, v: Option<&String>, lo: f64, hi: f64) -> Result<f64, String> {
-    let v = v.ok_or_else(|| format!("option {name} needs a value"))?;
-    let x: f64 = v
-        .parse()
-        .map_err(|_| format!("option {name}: {v:?} is not a number"))?;
-    if !(lo..=hi).contains(&x) {
-        return Err(format!("option {name}: {x} is outside [{lo}, {hi}]"));
-    }
-    Ok(x)
-}
-
-fn parse(args: &[String]) -> Result<Option<Options>, String> {
-    let mut o = Options {
-        n: 200,
-        mu_r: vec![0.0, 0.1, 0.3],
-        duration: 1.5,
-        seed: 1,
-    };
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--help" | "-h" => return Ok(None),
-            "--quick" => {
-                o.n = 100;
-                o.mu_r = vec![0.0, 0.3];
-                o.duration = 0.7;
-            }
-            "--n" => o.n = number("--n", it.next(), 20.0, 2000.0)? as usize,
-            "--duration" => o.duration = number("--duration", it.next(), 0.2, 20.0)?,
-            "--seed" => o.seed = number("--seed", it.next(), 0.0, 1e15)? as u64,
-            "--mu-r" => {
-                let v = it.next().ok_or("option --mu-r needs a value")?;
-                o.mu_r = v
-                    .split(',')
-                    .map(|s| number("--mu-r", Some(&s.to_string()), 0.0, 1.0))
-                    .collect::<Result<_, _>>()?;
-            }
-            other => return Err(format!("unknown option {other:?} (see --help)")),
+fn options() -> Options {
+    let cli = Cli::parse();
+    if cli.quick {
+        Options {
+            n: 100,
+            mu_r: vec![0.0, 0.3],
+            duration: 0.7,
+            seed: cli.seed,
+        }
+    } else {
+        Options {
+            n: usize::from(cli.n),
+            mu_r: cli.mu_r,
+            duration: cli.duration,
+            seed: cli.seed,
         }
     }
-    Ok(Some(o))
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let o = match parse(&args) {
-        Ok(Some(o)) => o,
-        Ok(None) => {
-            println!("{HELP}");
-            return;
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(2);
-        }
-    };
+    let o = options();
     let mut rows = Vec::new();
     let (mut dt, mut steps) = (0.0, 0);
     for &mu_r in &o.mu_r {
@@ -113,16 +110,24 @@ fn main() {
             res.angle_deg, res.flanks_deg.0, res.flanks_deg.1, res.height, res.kinetic_ratio
         );
         (dt, steps) = (res.dt, res.steps);
-        rows.push(format!(
-            "{{\"mu_r\":{mu_r},\"angle_deg\":{:.3},\"left_deg\":{:.3},\"right_deg\":{:.3},\"height_cm\":{:.4},\"kinetic_ratio\":{:.3e}}}",
-            res.angle_deg, res.flanks_deg.0, res.flanks_deg.1, res.height, res.kinetic_ratio
-        ));
+        rows.push(serde_json::json!({
+            "mu_r": mu_r,
+            "angle_deg": res.angle_deg,
+            "left_deg": res.flanks_deg.0,
+            "right_deg": res.flanks_deg.1,
+            "height_cm": res.height,
+            "kinetic_ratio": res.kinetic_ratio,
+        }));
     }
     println!(
-        "{{\"n\":{},\"duration\":{},\"dt\":{dt:e},\"steps\":{steps},\"seed\":{},\"piles\":[{}]}}",
-        o.n,
-        o.duration,
-        o.seed,
-        rows.join(",")
+        "{}",
+        serde_json::json!({
+            "n": o.n,
+            "duration": o.duration,
+            "dt": dt,
+            "steps": steps,
+            "seed": o.seed,
+            "piles": rows,
+        })
     );
 }
