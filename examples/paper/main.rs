@@ -15,6 +15,7 @@
 //! resumes a killed one from its checkpoint. Tasks run side by side, one core each. See
 //! `docs/paper-reproduction.md`.
 
+mod board;
 mod collect;
 mod files;
 mod resume;
@@ -23,7 +24,6 @@ mod task;
 
 use clap::error::ErrorKind;
 use clap::{CommandFactory, Parser};
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command as Proc, Stdio};
 use std::time::{Duration, Instant};
@@ -140,7 +140,10 @@ fn parse() -> Opts {
         Some("run") => Action::Run,
         Some("collect") => Action::Collect,
         Some("run-task") => Action::RunTask(cli.index.unwrap_or_else(|| {
-            bad(ErrorKind::MissingRequiredArgument, "run-task needs --index I")
+            bad(
+                ErrorKind::MissingRequiredArgument,
+                "run-task needs --index I",
+            )
         })),
         Some(c) => bad(
             ErrorKind::InvalidValue,
@@ -359,7 +362,7 @@ fn run_all(opts: &Opts, tasks: &[TaskSpec]) -> task::Res<String> {
     let mut queue = todo.into_iter();
     let mut running: Vec<(usize, Child)> = Vec::new();
     let mut failed = Vec::new();
-    let mut last = Instant::now();
+    let mut board = board::Board::new();
     loop {
         while running.len() < opts.jobs {
             let Some(i) = queue.next() else { break };
@@ -386,6 +389,7 @@ fn run_all(opts: &Opts, tasks: &[TaskSpec]) -> task::Res<String> {
                 cmd.arg("--quick");
             }
             running.push((i, cmd.spawn()?));
+            board.started(i, &tasks[i].key());
         }
         if running.is_empty() {
             break;
@@ -396,16 +400,22 @@ fn run_all(opts: &Opts, tasks: &[TaskSpec]) -> task::Res<String> {
             if let Some(st) = running[k].1.try_wait()? {
                 let (i, _) = running.remove(k);
                 if st.success() {
-                    eprintln!(
-                        "  done: {} ({:.0} s)",
-                        tasks[i].key(),
-                        start.elapsed().as_secs_f64()
+                    board.ended(
+                        i,
+                        &format!(
+                            "  done: {} ({:.0} s)",
+                            tasks[i].key(),
+                            start.elapsed().as_secs_f64()
+                        ),
                     );
                 } else {
-                    eprintln!(
-                        "  FAILED: {} (see {})",
-                        tasks[i].key(),
-                        opts.data.join(tasks[i].key()).join("log.txt").display()
+                    board.ended(
+                        i,
+                        &format!(
+                            "  FAILED: {} (see {})",
+                            tasks[i].key(),
+                            opts.data.join(tasks[i].key()).join("log.txt").display()
+                        ),
                     );
                     failed.push(tasks[i].key());
                 }
@@ -413,34 +423,10 @@ fn run_all(opts: &Opts, tasks: &[TaskSpec]) -> task::Res<String> {
                 k += 1;
             }
         }
-        if last.elapsed() >= Duration::from_secs(10) && !running.is_empty() {
-            last = Instant::now();
-            let mut line = format!("  {:.0} s:", start.elapsed().as_secs_f64());
-            for (i, _) in &running {
-                let p =
-                    std::fs::read_to_string(opts.data.join(tasks[*i].key()).join("progress.json"))
-                        .ok()
-                        .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok());
-                let (t, planned, eta) = p.map_or((0.0, 0.0, f64::NAN), |v| {
-                    (
-                        v["t"].as_f64().unwrap_or(0.0),
-                        v["planned"].as_f64().unwrap_or(0.0),
-                        v["eta"].as_f64().unwrap_or(f64::NAN),
-                    )
-                });
-                let _ = write!(
-                    line,
-                    " [{} {:.0} % ETA {:.0} s]",
-                    tasks[*i].key(),
-                    100.0 * t / planned.max(1e-9),
-                    eta
-                );
-            }
-            let left = queue.len();
-            let _ = write!(line, " + {left} queued");
-            eprintln!("{line}");
-            let _ = std::io::stderr().flush();
-        }
+        board.refresh(
+            |i| (tasks[i].key(), opts.data.join(tasks[i].key())),
+            queue.len(),
+        );
     }
     if !failed.is_empty() {
         return Err(format!("{} task(s) failed: {}", failed.len(), failed.join(", ")).into());
@@ -455,5 +441,3 @@ fn run_all(opts: &Opts, tasks: &[TaskSpec]) -> task::Res<String> {
     })
     .to_string())
 }
-
-use std::fmt::Write as _;
