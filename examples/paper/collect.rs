@@ -703,20 +703,26 @@ fn tables(study: &Study, done: &[Done], quick: bool) -> String {
     );
     let _ = writeln!(
         s,
-        "| task | relax (s) | stationary | measured (s) | fractures/s | particles | power (W/cm) | p99 max F_N (dyn) | near wall | a (1/dyn) | chains/frame | longest | contrast p99 / max | CPU (s) | particle-steps/s |"
+        "| task | relax (s) | stationary | measured (s) | fractures/s | particles | power (W/cm) | p99 max F_N (dyn) | near wall | a (1/dyn) | chains/frame | longest | contrast p99 / max | CPU (s) | wall (s) | particle-steps/s |"
     );
     let _ = writeln!(
         s,
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for d in done {
         let r = &d.result;
         let (w, ps) = d.timing.as_ref().map_or((f64::NAN, f64::NAN), |t| {
             (t.wall_seconds, t.particle_steps_per_s)
         });
+        // CPU time of the task's thread; "-" for tasks run before the runner recorded it.
+        let cpu = d
+            .timing
+            .as_ref()
+            .and_then(|t| t.cpu_seconds)
+            .map_or_else(|| "-".to_string(), |c| format!("{c:.0}"));
         let _ = writeln!(
             s,
-            "| {} | {:.2} | {} | {:.2} | {:.0} +- {:.0} | {:.0} +- {:.0} | {:.3} +- {:.3} | {:.0} | {:.2} | {} | {:.1} | {} | {:.1} / {:.0} | {w:.0} | {ps:.2e} |",
+            "| {} | {:.2} | {} | {:.2} | {:.0} +- {:.0} | {:.0} +- {:.0} | {:.3} +- {:.3} | {:.0} | {:.2} | {} | {:.1} | {} | {:.1} / {:.0} | {cpu} | {w:.0} | {ps:.2e} |",
             r.key,
             r.relax_time,
             if r.stationary { "yes" } else { "no" },

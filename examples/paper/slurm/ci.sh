@@ -42,6 +42,6 @@ PAPER_BIN="$bin" sbatch --wait --array=0-$((n - 1)) "$slurm/array.sbatch" smoke 
 # Same physics bit for bit: every result and CSV, and the collected tables without the
 # wall-time columns.
 diff -r -x timing.json -x log.txt -x 'progress.json' "$work/local" "$work/array"
-strip() { sed -E 's/\| [0-9.e+-]+ \| [0-9.e+-]+ \|$//' "$1"; }
+strip() { sed -E 's/\| [-0-9.e+]+ \| [-0-9.e+]+ \| [-0-9.e+]+ \|$//' "$1"; }
 diff <(strip "$work/local-figures/smoke.md") <(strip "$work/array-figures/smoke.md")
 echo "slurm smoke study: $n tasks, local and array results identical"
