@@ -20,32 +20,19 @@ use std::path::Path;
 pub const FILE: &str = "checkpoint.ckpt";
 const MAGIC: &[u8; 8] = b"GRPAPER1";
 
-/// What is written (borrowed).
-#[derive(Serialize)]
-struct SavedRef<'a> {
-    spec: &'a TaskSpec,
+/// The file's payload: borrowed when written (`Saved<&TaskSpec, &RunState, &[u8]>`), owned
+/// when read (`Saved<TaskSpec, RunState, Vec<u8>>`); both encode alike.
+#[derive(Serialize, Deserialize)]
+struct Saved<Spec, Run, Sim> {
+    spec: Spec,
     version: u32,
     dt: f64,
     step: u64,
     cpu_spent: f64,
     wall_spent: f64,
     resumes: u32,
-    run: &'a RunState,
-    sim: &'a [u8],
-}
-
-/// What is read (the same layout, owned).
-#[derive(Deserialize)]
-struct Saved {
-    spec: TaskSpec,
-    version: u32,
-    dt: f64,
-    step: u64,
-    cpu_spent: f64,
-    wall_spent: f64,
-    resumes: u32,
-    run: RunState,
-    sim: Vec<u8>,
+    run: Run,
+    sim: Sim,
 }
 
 /// Time spent by the earlier processes of a resumed task.
@@ -75,7 +62,7 @@ where
     B::PairState: Serialize + DeserializeOwned,
 {
     let sim_bytes = sim.checkpoint_bytes()?;
-    let saved = SavedRef {
+    let saved = Saved {
         spec,
         version: TASK_VERSION,
         dt: sim.dt(),
@@ -84,7 +71,7 @@ where
         wall_spent: spent.wall,
         resumes: spent.resumes,
         run,
-        sim: &sim_bytes,
+        sim: sim_bytes.as_slice(),
     };
     let payload = postcard::to_stdvec(&saved)?;
     let mut file = Vec::with_capacity(16 + payload.len());
@@ -124,7 +111,7 @@ where
             "checksum mismatch (truncated or corrupt)".into(),
         ));
     }
-    let saved: Saved = postcard::from_bytes(payload)
+    let saved: Saved<TaskSpec, RunState, Vec<u8>> = postcard::from_bytes(payload)
         .map_err(|e| LoadError::Unused(format!("undecodable: {e}")))?;
     if saved.version != TASK_VERSION || saved.spec != *spec {
         return Err(LoadError::Unused(format!(

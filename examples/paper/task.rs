@@ -44,6 +44,26 @@ pub struct Block {
     pub torque: f64,
 }
 
+impl Block {
+    /// The block that just ended in `mill` (`f0`: the fracture count at its start).
+    fn ended<I: Integrator<D2>, B: Book>(
+        mill: &Mill<I, B>,
+        phase: &str,
+        f0: u64,
+        power: f64,
+        torque: f64,
+    ) -> Self {
+        Self {
+            t: mill.sim.time(),
+            phase: phase.into(),
+            fractures: mill.sim.breakage().fractures() - f0,
+            particles: mill.grain_count() as u64,
+            power,
+            torque,
+        }
+    }
+}
+
 /// A mean with its standard error.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
@@ -549,14 +569,8 @@ fn relax_block<I: Integrator<D2>, B: Book>(
         }
         Ok(())
     })?;
-    st.blocks.push(Block {
-        t: mill.sim.time(),
-        phase: "relax".into(),
-        fractures: mill.sim.breakage().fractures() - f0,
-        particles: mill.grain_count() as u64,
-        power,
-        torque,
-    });
+    st.blocks
+        .push(Block::ended(mill, "relax", f0, power, torque));
     let t = mill.sim.time();
     let mut end = t >= proto.relax_max - 0.5 * proto.block;
     if t >= proto.relax_min - 0.5 * proto.block {
@@ -673,14 +687,8 @@ fn measure_block<I: Integrator<D2>, B: Book>(
         }
         Ok(())
     })?;
-    st.blocks.push(Block {
-        t: mill.sim.time(),
-        phase: "measure".into(),
-        fractures: mill.sim.breakage().fractures() - f0,
-        particles: mill.grain_count() as u64,
-        power,
-        torque,
-    });
+    st.blocks
+        .push(Block::ended(mill, "measure", f0, power, torque));
     Ok(())
 }
 
