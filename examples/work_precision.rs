@@ -13,7 +13,7 @@
 use clap::Parser;
 use glam::DVec2;
 use grist::contact::{closed_form, TouchResolved};
-use grist::io::picture::{Canvas, LinePlot, Rgb, Series, Shape, Style};
+use grist::io::picture::{Canvas, LinePlot, Rgb, Series, Style};
 use grist::prelude::*;
 use std::fmt::Write as _;
 
@@ -1013,73 +1013,6 @@ fn panel(rows: &[Row], problem: &str, law: &str, legend: bool) -> Option<LinePlo
     any.then_some(plot)
 }
 
-/// Moves a shape by `(dx, dy)` pixels.
-fn shifted(shape: Shape, dx: f64, dy: f64) -> Shape {
-    match shape {
-        Shape::Circle {
-            cx,
-            cy,
-            r,
-            fill,
-            stroke,
-        } => Shape::Circle {
-            cx: cx + dx,
-            cy: cy + dy,
-            r,
-            fill,
-            stroke,
-        },
-        Shape::Line {
-            x0,
-            y0,
-            x1,
-            y1,
-            color,
-            width,
-        } => Shape::Line {
-            x0: x0 + dx,
-            y0: y0 + dy,
-            x1: x1 + dx,
-            y1: y1 + dy,
-            color,
-            width,
-        },
-        Shape::Rect { x, y, w, h, fill } => Shape::Rect {
-            x: x + dx,
-            y: y + dy,
-            w,
-            h,
-            fill,
-        },
-        Shape::Polyline {
-            points,
-            color,
-            width,
-            dashed,
-        } => Shape::Polyline {
-            points: points.into_iter().map(|(x, y)| (x + dx, y + dy)).collect(),
-            color,
-            width,
-            dashed,
-        },
-        Shape::Text {
-            x,
-            y,
-            text,
-            size,
-            anchor,
-            vertical,
-        } => Shape::Text {
-            x: x + dx,
-            y: y + dy,
-            text,
-            size,
-            anchor,
-            vertical,
-        },
-    }
-}
-
 /// A grid of [`panel`]s, one per (problem, law), drawn by `grist::io::picture`.
 fn figure(rows: &[Row]) -> Result<Canvas, grist::io::OutputError> {
     let mut panels: Vec<(&str, &str)> = Vec::new();
@@ -1099,9 +1032,7 @@ fn figure(rows: &[Row]) -> Result<Canvas, grist::io::OutputError> {
     for (k, plot) in plots.iter().enumerate() {
         let k = k as u32;
         let (dx, dy) = (f64::from(k % cols * PANEL.0), f64::from(k / cols * PANEL.1));
-        for shape in plot.to_canvas()?.shapes {
-            canvas.push(shifted(shape, dx, dy));
-        }
+        canvas.draw_at(plot.to_canvas()?, dx, dy);
     }
     Ok(canvas)
 }

@@ -93,6 +93,26 @@ pub enum Shape {
     },
 }
 
+impl Shape {
+    /// The shape moved by `(dx, dy)` pixels.
+    #[must_use]
+    pub fn translated(mut self, dx: f64, dy: f64) -> Self {
+        match &mut self {
+            Self::Circle { cx, cy, .. } => (*cx, *cy) = (*cx + dx, *cy + dy),
+            Self::Line { x0, y0, x1, y1, .. } => {
+                (*x0, *y0, *x1, *y1) = (*x0 + dx, *y0 + dy, *x1 + dx, *y1 + dy);
+            }
+            Self::Rect { x, y, .. } | Self::Text { x, y, .. } => (*x, *y) = (*x + dx, *y + dy),
+            Self::Polyline { points, .. } => {
+                for (x, y) in points {
+                    (*x, *y) = (*x + dx, *y + dy);
+                }
+            }
+        }
+        self
+    }
+}
+
 /// A picture of `width` x `height` pixels on a white background.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Canvas {
@@ -126,6 +146,13 @@ impl Canvas {
     /// Adds a shape.
     pub fn push(&mut self, s: Shape) {
         self.shapes.push(s);
+    }
+
+    /// Draws every shape of `other` onto this canvas with its origin at `(dx, dy)` pixels
+    /// (panels of a figure; `other`'s background is not drawn).
+    pub fn draw_at(&mut self, other: Canvas, dx: f64, dy: f64) {
+        self.shapes
+            .extend(other.shapes.into_iter().map(|s| s.translated(dx, dy)));
     }
 
     /// Adds a text label.
@@ -479,5 +506,98 @@ mod png {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn translated_moves_every_kind_of_shape_and_draw_at_keeps_order() {
+        let c = Rgb::BLACK;
+        let text = |x, y| Shape::Text {
+            x,
+            y,
+            text: "a".into(),
+            size: 8.0,
+            anchor: Anchor::Start,
+            vertical: false,
+        };
+        let shapes = vec![
+            Shape::Circle {
+                cx: 1.0,
+                cy: 2.0,
+                r: 3.0,
+                fill: None,
+                stroke: None,
+            },
+            Shape::Line {
+                x0: 0.0,
+                y0: 1.0,
+                x1: 2.0,
+                y1: 3.0,
+                color: c,
+                width: 1.0,
+            },
+            Shape::Rect {
+                x: 1.0,
+                y: 1.0,
+                w: 2.0,
+                h: 2.0,
+                fill: c,
+            },
+            Shape::Polyline {
+                points: vec![(0.0, 0.0), (1.0, 2.0)],
+                color: c,
+                width: 1.0,
+                dashed: false,
+            },
+            text(5.0, 6.0),
+        ];
+        let want = vec![
+            Shape::Circle {
+                cx: 11.0,
+                cy: 1.0,
+                r: 3.0,
+                fill: None,
+                stroke: None,
+            },
+            Shape::Line {
+                x0: 10.0,
+                y0: 0.0,
+                x1: 12.0,
+                y1: 2.0,
+                color: c,
+                width: 1.0,
+            },
+            Shape::Rect {
+                x: 11.0,
+                y: 0.0,
+                w: 2.0,
+                h: 2.0,
+                fill: c,
+            },
+            Shape::Polyline {
+                points: vec![(10.0, -1.0), (11.0, 1.0)],
+                color: c,
+                width: 1.0,
+                dashed: false,
+            },
+            text(15.0, 5.0),
+        ];
+        let moved: Vec<Shape> = shapes
+            .iter()
+            .cloned()
+            .map(|s| s.translated(10.0, -1.0))
+            .collect();
+        assert_eq!(moved, want);
+        let mut panel = Canvas::new(10, 10).unwrap();
+        for s in shapes {
+            panel.push(s);
+        }
+        let mut page = Canvas::new(20, 10).unwrap();
+        page.draw_at(panel, 10.0, -1.0);
+        assert_eq!(page.shapes, want);
     }
 }
