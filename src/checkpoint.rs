@@ -17,9 +17,9 @@
 //! - the pair list **as it is**: its pairs in their order with the law history, the
 //!   breakage pair state, the last normal force and the touching flag of each, the
 //!   reference positions and particle ids of the last rebuild, pending seeded states, the
-//!   rebuild counter and whether a rebuild is due. The list is not rebuilt at save or
-//!   load: a rebuild reorders the pairs, so the force sums would round differently and the
-//!   rebuild step would move;
+//!   rebuild counter and whether a rebuild is due, and the periodic box (format version 2).
+//!   The list is not rebuilt at save or load: a rebuild reorders the pairs, so the force
+//!   sums would round differently and the rebuild step would move;
 //! - wall contacts with their history and breakage state; the analytic walls (a
 //!   [`WallShape::Custom`] wall is written as a placeholder: see
 //!   [`Simulation::restore_from`]); driven groups (members, reference positions, motion;
@@ -114,7 +114,7 @@ pub const MAGIC: [u8; 8] = *b"GRISTCKP";
 /// type the checkpoint holds (particles, pair entries, laws, histories, integrators,
 /// breakage models, events, walls, motions) changes the layout. Bump this number with such
 /// a change, and rewrite `tests/data/checkpoint-*.ckpt` (`tests/checkpoint.rs` says how).
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 /// Bytes before the payload: magic, version, payload length, checksum.
 pub const HEADER_BYTES: usize = 8 + 4 + 8 + 8;
 
@@ -913,6 +913,13 @@ where
             if s.members != g.members || s.start != g.start {
                 return mismatch(format!("driven group {k} members or reference positions"));
             }
+        }
+        if d.state.neighbor.periodic() != self.neighbor.periodic() {
+            return mismatch(format!(
+                "periodic box: saved {:?}, this simulation has {:?}",
+                d.state.neighbor.periodic(),
+                self.neighbor.periodic()
+            ));
         }
         let walls = std::mem::take(&mut self.walls);
         let law = self.law.clone();

@@ -42,6 +42,7 @@ pub mod integrate;
 pub mod io;
 pub mod neighbor;
 pub mod particles;
+pub mod periodic;
 pub mod scene;
 pub mod sim;
 #[cfg(feature = "testing")]
@@ -58,6 +59,7 @@ pub use error::{ConfigError, Error, StepError};
 pub use frame::{Frame, FrameContact, Partner};
 pub use integrate::{Gear6, Integrator, SymplecticEuler, VelocityVerlet};
 pub use particles::{Flags, Kind, ParticleId, ParticleSpec, Particles, MAX_PARTICLES};
+pub use periodic::PeriodicBox;
 pub use sim::{LimitingContact, Simulation, SimulationBuilder};
 
 /// Everything a scene script needs: the scene's parts, custom walls ([`Wall`],
@@ -80,6 +82,7 @@ pub mod prelude {
     pub use crate::frame::{Frame, FrameContact, Partner};
     pub use crate::integrate::{Gear6, Integrator, SymplecticEuler, VelocityVerlet};
     pub use crate::particles::{ParticleId, ParticleSpec};
+    pub use crate::periodic::PeriodicBox;
     pub use crate::sim::Simulation;
     // Rolling resistance (issue 11).
     pub use crate::contact::{

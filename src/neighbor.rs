@@ -11,9 +11,14 @@
 //! touching pairs is carried over by id. Pairs of two driven particles are never listed.
 //! The list is grouped by the owner chunk of `i` (4096 dense indices per chunk), and within
 //! blocks of 1024 pairs of a group the pairs touching at the rebuild come first.
+//!
+//! With a [`PeriodicBox`] the grid spans the box along its periodic axes and the stencil
+//! wraps there; pair distances and the half-skin displacements are minimum images
+//! (`crate::periodic`).
 
 use crate::dim::{Dim, VectorOps};
 use crate::particles::{ParticleId, Particles};
+use crate::periodic::PeriodicBox;
 
 /// Pairs per block of the touching-first order of [`NeighborList::rebuild`].
 const PARTITION_BLOCK: usize = 1024;
@@ -77,6 +82,8 @@ pub struct NeighborList<D: Dim, H, S> {
     grid: Grid,
     /// Smallest radius at the last rebuild (infinite before the first, or when empty).
     min_radius: f64,
+    /// The periodic box, if any (pair distances and displacements are minimum images).
+    periodic: Option<PeriodicBox<D>>,
 }
 
 #[inline]
@@ -104,7 +111,20 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
             group_start: Vec::new(),
             grid: Grid::default(),
             min_radius: f64::INFINITY,
+            periodic: None,
         }
+    }
+    /// The list for a periodic box (`None`: no periodic axis); invalidates the list.
+    #[must_use]
+    pub fn with_periodic(mut self, periodic: Option<PeriodicBox<D>>) -> Self {
+        self.periodic = periodic;
+        self.dirty = true;
+        self
+    }
+    /// The periodic box, if any.
+    #[must_use]
+    pub fn periodic(&self) -> Option<&PeriodicBox<D>> {
+        self.periodic.as_ref()
     }
     /// The skin (length).
     #[must_use]
@@ -164,6 +184,12 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         if !(self.skin.is_finite() && self.skin >= 0.0) {
             return Err("pair list skin");
         }
+        if let Some(b) = &self.periodic {
+            let axes = [0, 1, 2].map(|k| b.is_periodic(k));
+            if PeriodicBox::<D>::new(axes, b.lo(), b.hi()).as_ref() != Ok(b) {
+                return Err("periodic box");
+            }
+        }
         // A list that is current is used as it is (indices into the particle columns and
         // the owner-chunk groups); a stale one only through `stale_ids`, before a rebuild.
         let current = !self.dirty && self.reference.len() == n;
@@ -212,6 +238,13 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
             return true;
         }
         let limit = 0.25 * self.skin * self.skin;
+        if let Some(b) = &self.periodic {
+            return p
+                .pos
+                .iter()
+                .zip(&self.reference)
+                .any(|(x, r)| b.min_image(*x - *r).length_squared() > limit);
+        }
         p.pos
             .iter()
             .zip(&self.reference)
@@ -384,6 +417,15 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
             rmin = rmin.min(*r);
         }
         self.min_radius = rmin;
+        // Along a periodic axis the grid spans the box (positions are wrapped into it).
+        let periodic = self.periodic;
+        let period = |k: usize| periodic.map_or(f64::INFINITY, |b| b.period(k));
+        for k in 0..D::N {
+            if let Some(b) = periodic.filter(|b| b.is_periodic(k)) {
+                lo[k] = b.lo().component(k);
+                hi[k] = b.hi().component(k);
+            }
+        }
         let mut cell = 2.0 * rmax + self.skin;
         // Keep the number of cells O(N) even for sparse scenes.
         let max_cells = (4 * n).max(64) as f64;
@@ -393,6 +435,13 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         let dims_for = |cell: f64| -> Option<[f64; 3]> {
             let mut d = [1.0; 3];
             for k in 0..D::N {
+                if period(k).is_finite() {
+                    // Whole cells of at least `cell` across the period; fewer than three
+                    // would make the wrapped stencil visit a neighbour twice: one cell.
+                    let c = (period(k) / cell).floor();
+                    d[k] = if c >= 3.0 { c } else { 1.0 };
+                    continue;
+                }
                 let c = ((hi[k] - lo[k]) / cell).floor() + 1.0;
                 if !c.is_finite() {
                     return None;
@@ -421,10 +470,19 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
             }
             None => cell = f64::INFINITY,
         }
+        let mut inv_cell = [1.0 / cell; 3];
+        let mut wraps = [false; 3];
+        for k in 0..D::N {
+            if period(k).is_finite() {
+                inv_cell[k] = dims[k] as f64 / period(k);
+                wraps[k] = true;
+            }
+        }
         self.grid = Grid {
             lo,
-            inv_cell: 1.0 / cell,
+            inv_cell,
             dims,
+            wraps,
         };
         let ncells = dims[0] * dims[1] * dims[2];
         self.cell_of.clear();
@@ -474,7 +532,10 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
                 let mut stride = 1usize;
                 let mut inside = true;
                 for k in 0..3 {
-                    let v = cc[k] as i64 + off[k];
+                    let mut v = cc[k] as i64 + off[k];
+                    if self.grid.wraps[k] && dims[k] >= 3 {
+                        v = v.rem_euclid(dims[k] as i64);
+                    }
                     if v < 0 || v >= dims[k] as i64 {
                         inside = false;
                         break;
@@ -507,7 +568,11 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         }
         let rsum = p.radius[a] + p.radius[b];
         let reach = rsum + self.skin;
-        let d2 = (p.pos[a] - p.pos[b]).length_squared();
+        let d = p.pos[a] - p.pos[b];
+        let d2 = match &self.periodic {
+            Some(pb) => pb.min_image(d).length_squared(),
+            None => d.length_squared(),
+        };
         if d2 < reach * reach {
             let (i, j) = if p.id[a] < p.id[b] { (a, b) } else { (b, a) };
             self.pairs.push(PairEntry {
@@ -528,8 +593,11 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
 #[derive(Clone, Copy, Debug, Default)]
 struct Grid {
     lo: [f64; 3],
-    inv_cell: f64,
+    /// Inverse cell width per axis.
+    inv_cell: [f64; 3],
     dims: [usize; 3],
+    /// Periodic axes: cell indices and the stencil wrap around.
+    wraps: [bool; 3],
 }
 
 impl Grid {
@@ -538,8 +606,13 @@ impl Grid {
         let mut c = 0usize;
         let mut stride = 1usize;
         for k in 0..D::N {
-            let v = ((x.component(k) - self.lo[k]) * self.inv_cell).floor();
-            let v = (v.max(0.0) as usize).min(self.dims[k] - 1);
+            let v = ((x.component(k) - self.lo[k]) * self.inv_cell[k]).floor();
+            let v = if self.wraps[k] {
+                // A position slightly outside the box (moved since its wrap) wraps too.
+                (v.rem_euclid(self.dims[k] as f64) as usize).min(self.dims[k] - 1)
+            } else {
+                (v.max(0.0) as usize).min(self.dims[k] - 1)
+            };
             c += v * stride;
             stride *= self.dims[k];
         }

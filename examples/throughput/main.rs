@@ -15,6 +15,7 @@ mod scenes;
 
 use clap::error::ErrorKind;
 use clap::{CommandFactory, Parser};
+use glam::DVec2;
 use grist::contact::TouchResolved;
 use grist::prelude::*;
 use grist::Integrator;
@@ -63,6 +64,10 @@ struct Options {
     /// Wrap the law in TouchResolved (touch and release resolved)
     #[arg(long)]
     touch: bool,
+    /// Box only: the timed run replaces the side walls by a periodic x axis of the box's
+    /// width (the bed is settled between the walls as without it)
+    #[arg(long)]
+    periodic: bool,
 }
 
 /// A whole number in `[min, max]`, also written as `1e6`; checked before it is cast, so
@@ -87,6 +92,9 @@ fn main() {
     };
     if opts.threads > 1 && !cfg!(feature = "parallel") {
         usage("--threads > 1 needs the `parallel` feature (--features parallel)");
+    }
+    if opts.periodic && opts.scene != "box" {
+        usage("--periodic applies to --scene box only");
     }
     if opts.lammps_data.is_some() && opts.scene != "drum" {
         usage("--lammps-data applies to --scene drum only");
@@ -176,8 +184,20 @@ fn bench_law<L: ContactLaw<D2>, I: Integrator<D2>>(
     integrator: I,
     prep_seconds: f64,
 ) -> Result<(), String> {
-    let mut sim = scenes::build(scene, law, integrator, scene.omega, scenes::DT)
-        .map_err(|e| e.to_string())?;
+    let mut sim = if opts.periodic {
+        // The floor only; x periodic over the box's width.
+        let width = scenes::box_width(scene.disks.len());
+        let floor = Scene {
+            planes: scene.planes[..1].to_vec(),
+            ..scene.clone()
+        };
+        scenes::builder(&floor, law, integrator, scene.omega, scenes::DT)
+            .periodic([true, false, false], DVec2::ZERO, DVec2::new(width, 0.0))
+            .build()
+    } else {
+        scenes::build(scene, law, integrator, scene.omega, scenes::DT)
+    }
+    .map_err(|e| e.to_string())?;
     let n_free = sim.particles().free_count();
     let steps = opts
         .steps
@@ -218,6 +238,7 @@ fn bench_law<L: ContactLaw<D2>, I: Integrator<D2>>(
         "bytes_per_particle": bytes,
         "integrator": sim.integrator().name(),
         "touch": opts.touch,
+        "periodic": opts.periodic,
         "threads": opts.threads,
         "dt": sim.dt(),
         "rebuilds": rebuilds,

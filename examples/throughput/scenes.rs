@@ -189,7 +189,7 @@ pub fn drum_initial(n: usize) -> Result<Scene, String> {
 #[must_use]
 pub fn box_initial(n: usize) -> Scene {
     let a = 2.0 * R_MAX + 0.002;
-    let width = (n as f64).sqrt().ceil() * a;
+    let width = box_width(n);
     let rows = (n as f64 / (width / a)).ceil() + 2.0;
     let height = rows * a * 3f64.sqrt() * 0.5 + a;
     let sites = hex_sites(
@@ -223,6 +223,13 @@ pub fn box_initial(n: usize) -> Scene {
     }
 }
 
+/// Width of the box of [`box_initial`] for `n` disks (cm): its side walls are at 0 and at
+/// this width.
+#[must_use]
+pub fn box_width(n: usize) -> f64 {
+    (n as f64).sqrt().ceil() * (2.0 * R_MAX + 0.002)
+}
+
 /// Builds a simulation of `scene`; the wall disks rotate about the origin with
 /// `omega` (0: fixed).
 ///
@@ -235,6 +242,18 @@ pub fn build<L: ContactLaw<D2>, I: Integrator<D2>>(
     omega: f64,
     dt: f64,
 ) -> Result<Simulation<D2, L, I>, grist::ConfigError> {
+    builder(scene, law, integrator, omega, dt).build()
+}
+
+/// The builder of [`build`], for callers that add settings (a periodic box, say).
+#[must_use]
+pub fn builder<L: ContactLaw<D2>, I: Integrator<D2>>(
+    scene: &Scene,
+    law: L,
+    integrator: I,
+    omega: f64,
+    dt: f64,
+) -> grist::SimulationBuilder<D2, L, I> {
     let mut b = Simulation::<D2, _, _>::builder(law, integrator)
         .gravity(DVec2::new(0.0, -G))
         .density(scene.density)
@@ -268,7 +287,7 @@ pub fn build<L: ContactLaw<D2>, I: Integrator<D2>>(
     for p in &scene.planes {
         b = b.wall(*p);
     }
-    b.build()
+    b
 }
 
 /// Reads the scene back from a simulation built by [`build`].

@@ -9,6 +9,7 @@ use crate::error::{non_negative, positive, ConfigError};
 use crate::integrate::Integrator;
 use crate::neighbor::NeighborList;
 use crate::particles::{check_mass, Kind, ParticleSpec, Particles};
+use crate::periodic::PeriodicBox;
 use rand::SeedableRng;
 
 /// Default number of time steps per contact time of the stiffest contact.
@@ -39,6 +40,7 @@ pub struct SimulationBuilder<D: Dim, L, I, B = NoBreakage> {
     pub(super) allow_initial_overlap: bool,
     pub(super) min_radius_hint: Option<f64>,
     pub(super) max_dt_reduction: f64,
+    pub(super) periodic: Option<([bool; 3], D::Vector, D::Vector)>,
 }
 
 impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>> SimulationBuilder<D, L, I, NoBreakage> {
@@ -61,6 +63,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>> SimulationBuilder<D, L, I, NoBr
             allow_initial_overlap: false,
             min_radius_hint: None,
             max_dt_reduction: DEFAULT_MAX_DT_REDUCTION,
+            periodic: None,
         }
     }
 }
@@ -82,6 +85,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
             dt: self.dt,
             steps_per_contact: self.steps_per_contact,
             skin: self.skin,
+            periodic: self.periodic,
             seed: self.seed,
             lever_arm: self.lever_arm,
             allow_initial_overlap: self.allow_initial_overlap,
@@ -168,6 +172,20 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
         self.steps_per_contact = n;
         self
     }
+    /// Periodic boundaries along the axes `k` with `axes[k]` (`k < D::N`), the box spanning
+    /// `lo` to `hi` (length) there (`crate::periodic`, `docs/periodic.md`). Particles are
+    /// wrapped into the box at build and after every step; pairs interact through the
+    /// minimum image.
+    ///
+    /// Validated by [`Self::build`]: [`ConfigError::InvalidParameter`] named `periodic axes`,
+    /// `periodic lo`, `periodic hi` (see [`PeriodicBox::new`]) or `periodic period` when a
+    /// period is not above `2 (2 R_max + skin)`, below which the minimum image is not unique.
+    #[must_use]
+    pub fn periodic(mut self, axes: [bool; 3], lo: D::Vector, hi: D::Vector) -> Self {
+        self.periodic = Some((axes, lo, hi));
+        self
+    }
+
     /// Verlet-list skin (length). Default: 0.2 times the smallest radius.
     #[must_use]
     pub fn skin(mut self, skin: f64) -> Self {
@@ -269,16 +287,26 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
         Ok(())
     }
 
+    /// The validated periodic box of [`Self::periodic`], if one was set.
+    fn periodic_box(&self) -> Result<Option<PeriodicBox<D>>, ConfigError> {
+        self.periodic
+            .map(|(axes, lo, hi)| PeriodicBox::new(axes, lo, hi))
+            .transpose()
+    }
+
     fn check_overlaps(&self, p: &Particles<D>) -> Result<(), ConfigError> {
         self.check_wall_overlaps(p)?;
         if self.allow_initial_overlap || p.len() < 2 {
             return Ok(());
         }
-        let mut list: NeighborList<D, (), ()> = NeighborList::new(0.0);
+        let periodic = self.periodic_box()?;
+        let mut list: NeighborList<D, (), ()> = NeighborList::new(0.0).with_periodic(periodic);
         list.rebuild(p);
         for e in list.pairs() {
             let (i, j) = (e.i as usize, e.j as usize);
-            let overlap = p.radius[i] + p.radius[j] - (p.pos[i] - p.pos[j]).length();
+            let d = p.pos[i] - p.pos[j];
+            let d = periodic.map_or(d, |b| b.min_image(d));
+            let overlap = p.radius[i] + p.radius[j] - d.length();
             if overlap > 0.0 {
                 let (a, b) = (p.id[i].0 as usize, p.id[j].0 as usize);
                 return Err(ConfigError::InitialOverlap {
@@ -379,11 +407,22 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
             })?;
             particles.push(s, mass);
         }
+        let periodic = self
+            .periodic
+            .map(|(axes, lo, hi)| PeriodicBox::new(axes, lo, hi))
+            .transpose()?;
+        if let Some(b) = &periodic {
+            // Free particles only: driven ones follow their motion law from where they are.
+            for (x, f) in particles.pos.iter_mut().zip(&particles.flags) {
+                if !f.is_driven() {
+                    *x = b.wrap(*x);
+                }
+            }
+        }
         let builder_view = SimulationBuilder {
             specs: Vec::new(),
             ..self
         };
-        builder_view.check_overlaps(&particles)?;
         let groups: Vec<DrivenGroup<D>> = builder_view
             .groups
             .iter()
@@ -404,6 +443,21 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
         } else {
             0.0
         });
+        if let Some(b) = &periodic {
+            // The pair list's reach must be below half of every period: then no particle
+            // lists two images of one partner.
+            let r_max = particles.radius.iter().copied().fold(0.0, f64::max);
+            let need = 2.0 * (2.0 * r_max + skin);
+            let period = b.min_period();
+            if period <= need {
+                return Err(ConfigError::InvalidParameter {
+                    name: "periodic period",
+                    value: period,
+                    expected: "a period above 2 (2 R_max + skin) along every periodic axis",
+                });
+            }
+        }
+        builder_view.check_overlaps(&particles)?;
         let rng = rand_pcg::Pcg64::seed_from_u64(builder_view.seed);
         let mut sim = Simulation {
             particles,
@@ -412,7 +466,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
             breakage: builder_view.breakage,
             walls: builder_view.walls,
             groups,
-            neighbor: NeighborList::new(skin),
+            neighbor: NeighborList::new(skin).with_periodic(periodic),
             wall_contacts: Vec::new(),
             wall_scratch: Vec::new(),
             gravity: builder_view.gravity,

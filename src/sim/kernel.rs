@@ -4,6 +4,7 @@ use crate::breakage::Breakage;
 use crate::contact::{touching_geometry, ContactLaw, LeverArm, RollingKinematics};
 use crate::dim::{Dim, VectorOps};
 use crate::neighbor::PairEntry;
+use crate::periodic::PeriodicBox;
 
 /// The particle columns the kernel reads.
 pub(super) struct Columns<'a, D: Dim> {
@@ -30,11 +31,13 @@ macro_rules! columns {
 pub(super) use columns;
 
 /// Everything but the particles that a pair evaluation needs.
-pub(super) struct Context<'a, L, B> {
+pub(super) struct Context<'a, D: Dim, L, B> {
     pub law: &'a L,
     pub breakage: &'a B,
     pub dt: f64,
     pub lever_arm: LeverArm,
+    /// The periodic box: separations are its minimum images.
+    pub periodic: Option<&'a PeriodicBox<D>>,
 }
 
 /// Result of one touching pair: force on `i` (the opposite acts on `j`) and both torques
@@ -54,11 +57,14 @@ pub(super) struct PairForce<D: Dim> {
 pub(super) fn pair<D: Dim, L: ContactLaw<D>, B: Breakage<D>>(
     e: &mut PairEntry<L::History, B::PairState>,
     c: &Columns<'_, D>,
-    ctx: &Context<'_, L, B>,
+    ctx: &Context<'_, D, L, B>,
 ) -> Option<PairForce<D>> {
     let (i, j) = (e.i as usize, e.j as usize);
     // Overlap test first: only touching pairs load velocities and masses.
-    let d = c.pos[i] - c.pos[j];
+    let mut d = c.pos[i] - c.pos[j];
+    if let Some(b) = ctx.periodic {
+        d = b.min_image(d);
+    }
     let dist2 = d.length_squared();
     let (ri, rj) = (c.radius[i], c.radius[j]);
     let rsum = ri + rj;

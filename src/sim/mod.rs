@@ -556,6 +556,9 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         let finite = self
             .integrator
             .correct_and_check(&mut self.particles, self.dt);
+        if let Some(b) = self.neighbor.periodic().copied() {
+            wrap_positions(&b, &mut self.particles);
+        }
         if let Some(e) = self.pending_error.take() {
             return Err(e);
         }
@@ -690,8 +693,19 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         // (`StepError::TooFast`): one more column streamed, no extra sweep.
         let vel = &p.vel[..n];
         let mut v2max: f64 = 0.0;
-        let moved = match self.neighbor.displacement_reference(n) {
-            Some((reference, limit)) => {
+        let periodic = self.neighbor.periodic().copied();
+        let moved = match (self.neighbor.displacement_reference(n), &periodic) {
+            (Some((reference, limit)), Some(b)) => {
+                // Minimum-image displacements: a particle that wrapped has not jumped.
+                let mut moved = false;
+                for ((row, (x, r)), v) in rows.zip(p.pos[..n].iter().zip(reference)).zip(vel) {
+                    reset(row);
+                    moved |= b.min_image(*x - *r).length_squared() > limit;
+                    v2max = max_plain(v2max, v.length_squared());
+                }
+                moved
+            }
+            (Some((reference, limit)), None) => {
                 let mut moved = false;
                 for ((row, (x, r)), v) in rows.zip(p.pos[..n].iter().zip(reference)).zip(vel) {
                     reset(row);
@@ -700,7 +714,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 }
                 moved
             }
-            None => {
+            (None, _) => {
                 for (row, v) in rows.zip(vel) {
                     reset(row);
                     v2max = max_plain(v2max, v.length_squared());
@@ -730,11 +744,13 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         let p = &mut self.particles;
         let n = p.len();
         let cols = kernel::columns!(p, n);
+        let periodic = self.neighbor.periodic().copied();
         let ctx = kernel::Context {
             law: &self.law,
             breakage: &self.breakage,
             dt: self.dt,
             lever_arm: self.lever_arm,
+            periodic: periodic.as_ref(),
         };
         let mut deep = None;
         let (force, torque) = (&mut p.force[..n], &mut p.torque[..n]);
@@ -896,6 +912,21 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         self.particles.kinetic_energy() + self.elastic_energy() + self.gravitational_energy()
     }
 
+    /// `(x_i, x_j)` with `x_j` replaced by its image nearest to `x_i` in a periodic box.
+    #[inline]
+    fn image_pair(&self, xi: D::Vector, xj: D::Vector) -> (D::Vector, D::Vector) {
+        match self.neighbor.periodic() {
+            Some(b) => (xi, xi - b.min_image(xi - xj)),
+            None => (xi, xj),
+        }
+    }
+
+    /// The periodic box ([`SimulationBuilder::periodic`]); `None` without periodic axes.
+    #[must_use]
+    pub fn periodic(&self) -> Option<&crate::periodic::PeriodicBox<D>> {
+        self.neighbor.periodic()
+    }
+
     /// Calls `f(a, partner, geometry, history)` for every touching contact at the current
     /// state, with the stored history (read-only).
     fn for_each_contact(
@@ -907,7 +938,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
             for e in self.neighbor.pairs() {
                 let (i, j) = (e.i as usize, e.j as usize);
                 if let Some(g) = pair_geometry::<D>(
-                    (p.pos[i], p.pos[j]),
+                    self.image_pair(p.pos[i], p.pos[j]),
                     (p.vel[i], p.vel[j]),
                     (p.spin[i], p.spin[j]),
                     (p.radius[i], p.radius[j]),
@@ -935,12 +966,13 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 })
                 .collect();
             stored.sort_by_key(|s| s.0);
-            let mut list: NeighborList<D, (), ()> = NeighborList::new(0.0);
+            let mut list: NeighborList<D, (), ()> =
+                NeighborList::new(0.0).with_periodic(self.neighbor.periodic().copied());
             list.rebuild(p);
             for e in list.pairs() {
                 let (i, j) = (e.i as usize, e.j as usize);
                 if let Some(g) = pair_geometry::<D>(
-                    (p.pos[i], p.pos[j]),
+                    self.image_pair(p.pos[i], p.pos[j]),
                     (p.vel[i], p.vel[j]),
                     (p.spin[i], p.spin[j]),
                     (p.radius[i], p.radius[j]),
@@ -1069,6 +1101,17 @@ fn max_plain(a: f64, b: f64) -> f64 {
         b
     } else {
         a
+    }
+}
+
+/// Wraps the free particles' positions into the periodic box (driven particles follow their
+/// motion law). The integrators' other per-particle state (Gear 6 derivatives, Verlet
+/// half-step velocities) does not depend on the origin, so only the position moves.
+fn wrap_positions<D: Dim>(b: &crate::periodic::PeriodicBox<D>, p: &mut Particles<D>) {
+    for (x, flags) in p.pos.iter_mut().zip(&p.flags) {
+        if !flags.is_driven() && !b.contains(*x) {
+            *x = b.wrap(*x);
+        }
     }
 }
 

@@ -127,6 +127,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         if sc.built != Some(key) {
             sc.build(self.neighbor.pairs(), self.neighbor.groups(), n, key);
         }
+        let periodic = self.neighbor.periodic().copied();
         let (pairs, groups) = self.neighbor.pairs_and_groups_mut();
         let cols = kernel::columns!(p, n);
         let ctx = kernel::Context {
@@ -134,6 +135,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
             breakage: &self.breakage,
             dt: self.dt,
             lever_arm: self.lever_arm,
+            periodic: periodic.as_ref(),
         };
         // Split the columns, the pair list and the slots into one task per group.
         let mut tasks = Vec::with_capacity(groups.len() / 2);
@@ -216,7 +218,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
 fn evaluate_group<D: Dim, L: ContactLaw<D>, B: Breakage<D>>(
     task: GroupTask<'_, D, L::History, B::PairState>,
     cols: &kernel::Columns<'_, D>,
-    ctx: &kernel::Context<'_, L, B>,
+    ctx: &kernel::Context<'_, D, L, B>,
 ) -> Option<(usize, usize, f64)> {
     let GroupTask {
         base,
@@ -243,6 +245,7 @@ fn evaluate_group<D: Dim, L: ContactLaw<D>, B: Breakage<D>>(
         breakage: ctx.breakage,
         dt: ctx.dt,
         lever_arm: ctx.lever_arm,
+        periodic: ctx.periodic,
     };
     let mut deep = None;
     for e in own.iter_mut() {
