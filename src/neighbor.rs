@@ -309,7 +309,12 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
             return;
         }
         self.build_grid(p);
-        self.find_pairs(p);
+        // The minimum image only where there is a box (a constant of each loop).
+        if self.periodic.is_some() {
+            self.find_pairs::<true>(p);
+        } else {
+            self.find_pairs::<false>(p);
+        }
         if !self.carry.is_empty() {
             for e in &mut self.pairs {
                 let key = pair_key(p.id[e.i as usize].0, p.id[e.j as usize].0);
@@ -506,7 +511,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         }
     }
 
-    fn find_pairs(&mut self, p: &Particles<D>) {
+    fn find_pairs<const PERIODIC: bool>(&mut self, p: &Particles<D>) {
         let dims = self.grid.dims;
         let stencil = half_shell(D::N);
         let ncells = dims[0] * dims[1] * dims[2];
@@ -524,7 +529,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
                 let ia = self.cell_items[a] as usize;
                 for b in (a + 1)..e0 {
                     let ib = self.cell_items[b] as usize;
-                    self.consider(p, ia, ib);
+                    self.consider::<PERIODIC>(p, ia, ib);
                 }
             }
             for off in &stencil {
@@ -533,7 +538,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
                 let mut inside = true;
                 for k in 0..3 {
                     let mut v = cc[k] as i64 + off[k];
-                    if self.grid.wraps[k] && dims[k] >= 3 {
+                    if PERIODIC && self.grid.wraps[k] && dims[k] >= 3 {
                         v = v.rem_euclid(dims[k] as i64);
                     }
                     if v < 0 || v >= dims[k] as i64 {
@@ -554,7 +559,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
                     let ia = self.cell_items[a] as usize;
                     for b in s1..e1 {
                         let ib = self.cell_items[b] as usize;
-                        self.consider(p, ia, ib);
+                        self.consider::<PERIODIC>(p, ia, ib);
                     }
                 }
             }
@@ -562,7 +567,7 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
     }
 
     #[inline]
-    fn consider(&mut self, p: &Particles<D>, a: usize, b: usize) {
+    fn consider<const PERIODIC: bool>(&mut self, p: &Particles<D>, a: usize, b: usize) {
         if p.flags[a].is_driven() && p.flags[b].is_driven() {
             return;
         }
@@ -570,8 +575,8 @@ impl<D: Dim, H: Copy + Default + PartialEq, S: Copy + Default + PartialEq> Neigh
         let reach = rsum + self.skin;
         let d = p.pos[a] - p.pos[b];
         let d2 = match &self.periodic {
-            Some(pb) => pb.min_image(d).length_squared(),
-            None => d.length_squared(),
+            Some(pb) if PERIODIC => pb.min_image(d).length_squared(),
+            _ => d.length_squared(),
         };
         if d2 < reach * reach {
             let (i, j) = if p.id[a] < p.id[b] { (a, b) } else { (b, a) };

@@ -53,8 +53,10 @@ pub(super) struct PairForce<D: Dim> {
 }
 
 /// Evaluates the pair `e`: `None` (and the pair's state reset) when it does not touch.
+/// `PERIODIC` (the loops pick it once per pass) takes the minimum image of the separation
+/// in `ctx.periodic`; without it the non-periodic loop has no trace of the box.
 #[inline(always)]
-pub(super) fn pair<D: Dim, L: ContactLaw<D>, B: Breakage<D>>(
+pub(super) fn pair<D: Dim, L: ContactLaw<D>, B: Breakage<D>, const PERIODIC: bool>(
     e: &mut PairEntry<L::History, B::PairState>,
     c: &Columns<'_, D>,
     ctx: &Context<'_, D, L, B>,
@@ -62,8 +64,10 @@ pub(super) fn pair<D: Dim, L: ContactLaw<D>, B: Breakage<D>>(
     let (i, j) = (e.i as usize, e.j as usize);
     // Overlap test first: only touching pairs load velocities and masses.
     let mut d = c.pos[i] - c.pos[j];
-    if let Some(b) = ctx.periodic {
-        d = b.min_image(d);
+    if PERIODIC {
+        if let Some(b) = ctx.periodic {
+            d = b.min_image(d);
+        }
     }
     let dist2 = d.length_squared();
     let (ri, rj) = (c.radius[i], c.radius[j]);

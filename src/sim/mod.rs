@@ -732,7 +732,11 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         #[cfg(feature = "parallel")]
         return self.pair_forces_owned();
         #[cfg(not(feature = "parallel"))]
-        self.pair_forces_list_order()
+        if periodic.is_some() {
+            self.pair_forces_list_order::<true>()
+        } else {
+            self.pair_forces_list_order::<false>()
+        }
     }
 
     /// The serial build's pair loop: one pass in list order, each contribution added to both
@@ -740,11 +744,16 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     /// `parallel` feature, whose sums are ordered differently, so the two builds agree to
     /// rounding, not to the bit).
     #[cfg(not(feature = "parallel"))]
-    fn pair_forces_list_order(&mut self) -> Option<(usize, usize, f64)> {
+    fn pair_forces_list_order<const PERIODIC: bool>(&mut self) -> Option<(usize, usize, f64)> {
         let p = &mut self.particles;
         let n = p.len();
         let cols = kernel::columns!(p, n);
-        let periodic = self.neighbor.periodic().copied();
+        // `None` in the non-periodic loop: the field is then dead code.
+        let periodic = if PERIODIC {
+            self.neighbor.periodic().copied()
+        } else {
+            None
+        };
         let ctx = kernel::Context {
             law: &self.law,
             breakage: &self.breakage,
@@ -755,7 +764,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         let mut deep = None;
         let (force, torque) = (&mut p.force[..n], &mut p.torque[..n]);
         for e in self.neighbor.pairs_mut() {
-            if let Some(out) = kernel::pair(e, &cols, &ctx) {
+            if let Some(out) = kernel::pair::<D, L, B, PERIODIC>(e, &cols, &ctx) {
                 let (i, j) = (e.i as usize, e.j as usize);
                 if out.deep {
                     note_first(&mut deep, (i, j, out.overlap));

@@ -163,7 +163,14 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 (force, torque, pairs, slots) = (f_rest, t_rest, p_rest, s_rest);
             }
         }
-        let phase_a = |task| evaluate_group(task, &cols, &ctx);
+        let periodic = ctx.periodic.is_some();
+        let phase_a = |task| {
+            if periodic {
+                evaluate_group::<D, L, B, true>(task, &cols, &ctx)
+            } else {
+                evaluate_group::<D, L, B, false>(task, &cols, &ctx)
+            }
+        };
         #[cfg(feature = "parallel")]
         let deep = if rayon::current_num_threads() > 1 && tasks.len() > 1 {
             use rayon::prelude::*;
@@ -215,7 +222,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
 /// Phase A for one group (a function rather than a closure, so that the compiler knows the
 /// task's mutable slices alias nothing it reads).
 #[inline]
-fn evaluate_group<D: Dim, L: ContactLaw<D>, B: Breakage<D>>(
+fn evaluate_group<D: Dim, L: ContactLaw<D>, B: Breakage<D>, const PERIODIC: bool>(
     task: GroupTask<'_, D, L::History, B::PairState>,
     cols: &kernel::Columns<'_, D>,
     ctx: &kernel::Context<'_, D, L, B>,
@@ -249,7 +256,7 @@ fn evaluate_group<D: Dim, L: ContactLaw<D>, B: Breakage<D>>(
     };
     let mut deep = None;
     for e in own.iter_mut() {
-        if let Some(out) = kernel::pair(e, cols, ctx) {
+        if let Some(out) = kernel::pair::<D, L, B, PERIODIC>(e, cols, ctx) {
             let (i, j) = (e.i as usize - base, e.j as usize - base);
             if out.deep {
                 super::note_first(&mut deep, (i + base, j + base, out.overlap));
@@ -261,7 +268,7 @@ fn evaluate_group<D: Dim, L: ContactLaw<D>, B: Breakage<D>>(
         }
     }
     for (e, slot) in cross.iter_mut().zip(slots.iter_mut()) {
-        match kernel::pair(e, cols, ctx) {
+        match kernel::pair::<D, L, B, PERIODIC>(e, cols, ctx) {
             Some(out) => {
                 let i = e.i as usize - base;
                 if out.deep {
