@@ -179,7 +179,9 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
     ///
     /// Validated by [`Self::build`]: [`ConfigError::InvalidParameter`] named `periodic axes`,
     /// `periodic lo`, `periodic hi` (see [`PeriodicBox::new`]) or `periodic period` when a
-    /// period is not above `2 (2 R_max + skin)`, below which the minimum image is not unique.
+    /// period is not above `2 (2 R_max + skin)`, below which the minimum image is not unique;
+    /// `periodic` with a breakage model that may insert particles ([`Breakage::may_insert`]:
+    /// its normals and fragment places are not minimum images yet).
     #[must_use]
     pub fn periodic(mut self, axes: [bool; 3], lo: D::Vector, hi: D::Vector) -> Self {
         self.periodic = Some((axes, lo, hi));
@@ -454,6 +456,15 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
                     name: "periodic period",
                     value: period,
                     expected: "a period above 2 (2 R_max + skin) along every periodic axis",
+                });
+            }
+            // The breakage models take contact normals and fragment places from raw
+            // positions (`breakage::model`, `breakage::split`): not minimum images yet.
+            if builder_view.breakage.may_insert() {
+                return Err(ConfigError::InvalidParameter {
+                    name: "periodic",
+                    value: period,
+                    expected: "no breakage model that inserts particles (not supported yet)",
                 });
             }
         }
