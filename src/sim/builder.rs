@@ -182,6 +182,23 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> SimulationBuild
     /// period is not above `2 (2 R_max + skin)`, below which the minimum image is not unique;
     /// `periodic` with a breakage model that may insert particles ([`Breakage::may_insert`]:
     /// its normals and fragment places are not minimum images yet).
+    ///
+    /// # Examples
+    /// Two disks touching across the seam `x = 0` of a box periodic along x:
+    /// ```
+    /// use grist::prelude::*;
+    /// use glam::DVec2;
+    ///
+    /// let sim = Simulation::<D2, _, _>::builder(PaperLaw::default(), VelocityVerlet::new())
+    ///     .particle(ParticleSpec::new(DVec2::new(0.05, 0.5), 0.1))
+    ///     .particle(ParticleSpec::new(DVec2::new(3.9, 0.5), 0.1)) // the image at x = -0.1
+    ///     .allow_initial_overlap(true)
+    ///     .periodic([true, false, false], DVec2::ZERO, DVec2::new(4.0, 0.0))
+    ///     .build()?;
+    /// let f = sim.particles().force[0];
+    /// assert!((f.x - 8.0e6 * 0.05).abs() < 1e-6 * f.x); // k xi, pushed towards +x
+    /// # Ok::<(), grist::Error>(())
+    /// ```
     #[must_use]
     pub fn periodic(mut self, axes: [bool; 3], lo: D::Vector, hi: D::Vector) -> Self {
         self.periodic = Some((axes, lo, hi));

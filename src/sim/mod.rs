@@ -693,19 +693,16 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         // (`StepError::TooFast`): one more column streamed, no extra sweep.
         let vel = &p.vel[..n];
         let mut v2max: f64 = 0.0;
-        let periodic = self.neighbor.periodic().copied();
-        let moved = match (self.neighbor.displacement_reference(n), &periodic) {
-            (Some((reference, limit)), Some(b)) => {
-                // Minimum-image displacements: a particle that wrapped has not jumped.
-                let mut moved = false;
-                for ((row, (x, r)), v) in rows.zip(p.pos[..n].iter().zip(reference)).zip(vel) {
-                    reset(row);
-                    moved |= b.min_image(*x - *r).length_squared() > limit;
-                    v2max = max_plain(v2max, v.length_squared());
-                }
-                moved
-            }
-            (Some((reference, limit)), None) => {
+        // With a periodic box the displacement test is a pass of its own (minimum images:
+        // a particle that wrapped has not jumped), so that this loop stays as it is.
+        let periodic = self.neighbor.periodic().is_some();
+        let fused = if periodic {
+            None
+        } else {
+            self.neighbor.displacement_reference(n)
+        };
+        let mut moved = match fused {
+            Some((reference, limit)) => {
                 let mut moved = false;
                 for ((row, (x, r)), v) in rows.zip(p.pos[..n].iter().zip(reference)).zip(vel) {
                     reset(row);
@@ -714,7 +711,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 }
                 moved
             }
-            (None, _) => {
+            None => {
                 for (row, v) in rows.zip(vel) {
                     reset(row);
                     v2max = max_plain(v2max, v.length_squared());
@@ -722,6 +719,9 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 true
             }
         };
+        if periodic {
+            moved = self.neighbor.needs_rebuild(p);
+        }
         if moved {
             self.neighbor.rebuild(p);
         }
@@ -732,7 +732,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         #[cfg(feature = "parallel")]
         return self.pair_forces_owned();
         #[cfg(not(feature = "parallel"))]
-        if periodic.is_some() {
+        if periodic {
             self.pair_forces_list_order::<true>()
         } else {
             self.pair_forces_list_order::<false>()
