@@ -556,6 +556,9 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         let finite = self
             .integrator
             .correct_and_check(&mut self.particles, self.dt);
+        if let Some(b) = self.neighbor.periodic().copied() {
+            wrap_positions(&b, &mut self.particles);
+        }
         if let Some(e) = self.pending_error.take() {
             return Err(e);
         }
@@ -690,7 +693,15 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         // (`StepError::TooFast`): one more column streamed, no extra sweep.
         let vel = &p.vel[..n];
         let mut v2max: f64 = 0.0;
-        let moved = match self.neighbor.displacement_reference(n) {
+        // With a periodic box the displacement test is a pass of its own (minimum images:
+        // a particle that wrapped has not jumped), so that this loop stays as it is.
+        let periodic = self.neighbor.periodic().is_some();
+        let fused = if periodic {
+            None
+        } else {
+            self.neighbor.displacement_reference(n)
+        };
+        let mut moved = match fused {
             Some((reference, limit)) => {
                 let mut moved = false;
                 for ((row, (x, r)), v) in rows.zip(p.pos[..n].iter().zip(reference)).zip(vel) {
@@ -708,6 +719,9 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 true
             }
         };
+        if periodic {
+            moved = self.neighbor.needs_rebuild(p);
+        }
         if moved {
             self.neighbor.rebuild(p);
         }
@@ -718,7 +732,11 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         #[cfg(feature = "parallel")]
         return self.pair_forces_owned();
         #[cfg(not(feature = "parallel"))]
-        self.pair_forces_list_order()
+        if periodic {
+            self.pair_forces_list_order::<true>()
+        } else {
+            self.pair_forces_list_order::<false>()
+        }
     }
 
     /// The serial build's pair loop: one pass in list order, each contribution added to both
@@ -726,20 +744,27 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
     /// `parallel` feature, whose sums are ordered differently, so the two builds agree to
     /// rounding, not to the bit).
     #[cfg(not(feature = "parallel"))]
-    fn pair_forces_list_order(&mut self) -> Option<(usize, usize, f64)> {
+    fn pair_forces_list_order<const PERIODIC: bool>(&mut self) -> Option<(usize, usize, f64)> {
         let p = &mut self.particles;
         let n = p.len();
         let cols = kernel::columns!(p, n);
+        // `None` in the non-periodic loop: the field is then dead code.
+        let periodic = if PERIODIC {
+            self.neighbor.periodic().copied()
+        } else {
+            None
+        };
         let ctx = kernel::Context {
             law: &self.law,
             breakage: &self.breakage,
             dt: self.dt,
             lever_arm: self.lever_arm,
+            periodic: periodic.as_ref(),
         };
         let mut deep = None;
         let (force, torque) = (&mut p.force[..n], &mut p.torque[..n]);
         for e in self.neighbor.pairs_mut() {
-            if let Some(out) = kernel::pair(e, &cols, &ctx) {
+            if let Some(out) = kernel::pair::<D, L, B, PERIODIC>(e, &cols, &ctx) {
                 let (i, j) = (e.i as usize, e.j as usize);
                 if out.deep {
                     note_first(&mut deep, (i, j, out.overlap));
@@ -896,6 +921,21 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
         self.particles.kinetic_energy() + self.elastic_energy() + self.gravitational_energy()
     }
 
+    /// `(x_i, x_j)` with `x_j` replaced by its image nearest to `x_i` in a periodic box.
+    #[inline]
+    fn image_pair(&self, xi: D::Vector, xj: D::Vector) -> (D::Vector, D::Vector) {
+        match self.neighbor.periodic() {
+            Some(b) => (xi, xi - b.min_image(xi - xj)),
+            None => (xi, xj),
+        }
+    }
+
+    /// The periodic box ([`SimulationBuilder::periodic`]); `None` without periodic axes.
+    #[must_use]
+    pub fn periodic(&self) -> Option<&crate::periodic::PeriodicBox<D>> {
+        self.neighbor.periodic()
+    }
+
     /// Calls `f(a, partner, geometry, history)` for every touching contact at the current
     /// state, with the stored history (read-only).
     fn for_each_contact(
@@ -907,7 +947,7 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
             for e in self.neighbor.pairs() {
                 let (i, j) = (e.i as usize, e.j as usize);
                 if let Some(g) = pair_geometry::<D>(
-                    (p.pos[i], p.pos[j]),
+                    self.image_pair(p.pos[i], p.pos[j]),
                     (p.vel[i], p.vel[j]),
                     (p.spin[i], p.spin[j]),
                     (p.radius[i], p.radius[j]),
@@ -935,12 +975,13 @@ impl<D: Dim, L: ContactLaw<D>, I: Integrator<D>, B: Breakage<D>> Simulation<D, L
                 })
                 .collect();
             stored.sort_by_key(|s| s.0);
-            let mut list: NeighborList<D, (), ()> = NeighborList::new(0.0);
+            let mut list: NeighborList<D, (), ()> =
+                NeighborList::new(0.0).with_periodic(self.neighbor.periodic().copied());
             list.rebuild(p);
             for e in list.pairs() {
                 let (i, j) = (e.i as usize, e.j as usize);
                 if let Some(g) = pair_geometry::<D>(
-                    (p.pos[i], p.pos[j]),
+                    self.image_pair(p.pos[i], p.pos[j]),
                     (p.vel[i], p.vel[j]),
                     (p.spin[i], p.spin[j]),
                     (p.radius[i], p.radius[j]),
@@ -1069,6 +1110,17 @@ fn max_plain(a: f64, b: f64) -> f64 {
         b
     } else {
         a
+    }
+}
+
+/// Wraps the free particles' positions into the periodic box (driven particles follow their
+/// motion law). The integrators' other per-particle state (Gear 6 derivatives, Verlet
+/// half-step velocities) does not depend on the origin, so only the position moves.
+fn wrap_positions<D: Dim>(b: &crate::periodic::PeriodicBox<D>, p: &mut Particles<D>) {
+    for (x, flags) in p.pos.iter_mut().zip(&p.flags) {
+        if !flags.is_driven() && !b.contains(*x) {
+            *x = b.wrap(*x);
+        }
     }
 }
 
