@@ -9,6 +9,7 @@
 
 #![allow(dead_code)]
 
+use crate::peak::parabolic_max;
 use grist::prelude::*;
 
 /// The impact.
@@ -155,24 +156,4 @@ pub fn run<D: Dim, L: ContactLaw<D>, I: Integrator<D>>(
         max_overlap: parabolic_max(&samples),
         steps: sim.steps(),
     })
-}
-
-/// Maximum of the parabola through the largest sample and its two neighbours.
-fn parabolic_max(s: &[f64]) -> f64 {
-    let Some((k, &m)) = s
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.partial_cmp(b.1).unwrap_or(std::cmp::Ordering::Equal))
-    else {
-        return 0.0;
-    };
-    if k == 0 || k + 1 >= s.len() {
-        return m;
-    }
-    let (a, c) = (s[k - 1], s[k + 1]);
-    let den = a - 2.0 * m + c;
-    if den >= 0.0 {
-        return m;
-    }
-    m - 0.125 * (c - a) * (c - a) / den
 }

@@ -13,6 +13,7 @@
 
 #![allow(dead_code)]
 
+use crate::peak::parabolic_max;
 use grist::prelude::*;
 
 /// What body 1 hits.
@@ -280,24 +281,4 @@ fn law_contact_time<D: Dim, L: ContactLaw<D>, I: Integrator<D>>(
     m_eff: f64,
 ) -> f64 {
     sim.law().timescale(m_eff).contact_time
-}
-
-/// Maximum of the parabola through the largest sample and its two neighbours.
-fn parabolic_max(s: &[f64]) -> f64 {
-    let Some((k, &m)) = s
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.partial_cmp(b.1).unwrap_or(std::cmp::Ordering::Equal))
-    else {
-        return 0.0;
-    };
-    if k == 0 || k + 1 >= s.len() {
-        return m;
-    }
-    let (a, b, c) = (s[k - 1], m, s[k + 1]);
-    let den = a - 2.0 * b + c;
-    if den >= 0.0 {
-        return m;
-    }
-    b - 0.125 * (c - a) * (c - a) / den
 }
