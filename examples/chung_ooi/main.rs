@@ -10,8 +10,6 @@
 //! Writes `DIR/chung_ooi_e_t.png`, `chung_ooi_rebound.png`, `chung_ooi_spin.png`,
 //! `chung_ooi_cundall.png` and `chung_ooi.csv`, and one JSON summary line on stdout.
 
-#[path = "../common/peak.rs"]
-mod peak;
 mod reference;
 mod shot;
 mod suite;

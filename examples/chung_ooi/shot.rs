@@ -9,8 +9,10 @@
 
 #![allow(dead_code)]
 
-use crate::peak::parabolic_max;
+#[path = "../common/peak.rs"]
+mod peak;
 use grist::prelude::*;
+use peak::parabolic_max;
 
 /// The impact.
 #[derive(Clone, Copy, Debug, PartialEq)]

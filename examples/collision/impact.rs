@@ -13,8 +13,10 @@
 
 #![allow(dead_code)]
 
-use crate::peak::parabolic_max;
+#[path = "../common/peak.rs"]
+mod peak;
 use grist::prelude::*;
+use peak::parabolic_max;
 
 /// What body 1 hits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

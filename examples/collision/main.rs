@@ -8,8 +8,6 @@
 //! ```
 
 mod impact;
-#[path = "../common/peak.rs"]
-mod peak;
 
 use clap::Parser;
 use grist::contact::{closed_form, TouchResolved};
